@@ -1,0 +1,51 @@
+# The two commands of the README: `make lab` and `make test`. Each creates .venv when missing.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+# Keep in step with [build-system] requires in pyproject.toml (tests/test_packaging.py checks).
+BUILD_DEPS := "meson-python>=0.15" "meson>=1.1" ninja "pythran>=0.16" "numpy>=1.25"
+# An editable install with build isolation points its rebuild hook into a deleted temporary
+# environment, so the build requirements go into .venv and the install uses them.
+INSTALL := $(BIN)/pip install --no-build-isolation -e
+# meson and ninja are found on PATH, at install time and by the editable rebuild hook.
+export PATH := $(abspath $(BIN)):$(PATH)
+
+.PHONY: test lab validate bench fuzz lint clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+
+$(VENV)/.build-deps: $(BIN)/python
+	$(BIN)/pip install --quiet $(BUILD_DEPS)
+	touch $@
+
+$(VENV)/.dev: $(VENV)/.build-deps pyproject.toml
+	$(INSTALL) '.[dev]'
+	touch $@
+
+$(VENV)/.lab: $(VENV)/.build-deps pyproject.toml
+	$(INSTALL) '.[lab]'
+	touch $@
+
+test: $(VENV)/.dev
+	$(BIN)/python -m pytest $(PYTEST_ARGS)
+
+lab: $(VENV)/.lab
+	$(BIN)/jupyter lab notebooks/
+
+validate: $(VENV)/.dev
+	$(BIN)/python -m validation
+
+bench: $(VENV)/.dev
+	$(BIN)/python -m pytest benchmarks --benchmark-only --benchmark-columns=median,iqr,rounds \
+		--benchmark-sort=name -p no:randomly $(PYTEST_ARGS)
+
+fuzz: $(VENV)/.dev
+	MVT_FUZZ_EXAMPLES=200000 $(BIN)/python -m pytest tests -m fuzz $(PYTEST_ARGS)
+
+lint: $(VENV)/.dev
+	$(BIN)/ruff check mvt tests validation benchmarks
+
+clean:
+	rm -rf build validation/report .pytest_cache .benchmarks

@@ -1,0 +1,1 @@
+"""mvt benchmarks against OpenCV, scikit-image and SciPy: `make bench`."""

@@ -1,0 +1,29 @@
+project('mvt', version: '0.1.0', meson_version: '>= 1.1',
+        default_options: ['buildtype=release', 'b_ndebug=if-release', 'cpp_std=c++17'])
+
+py = import('python').find_installation(pure: false)
+fs = import('fs')
+
+# The compiled kernels are optional: without a C++ compiler or pythran, the plain Python
+# copies of the same sources are installed and used (mvt.BACKEND == 'python').
+have_cpp = add_languages('cpp', native: false, required: get_option('pythran'))
+pythran = find_program('pythran', native: true, required: get_option('pythran').enabled() and have_cpp)
+use_pythran = have_cpp and pythran.found()
+if use_pythran
+  incdir_numpy = run_command(py, ['-c', 'import numpy; print(numpy.get_include())'],
+                             check: true).stdout().strip()
+  incdir_pythran = run_command(py, ['-c', 'import os, pythran; print(os.path.dirname(pythran.__file__))'],
+                               check: true).stdout().strip()
+  # Plain -I flags, not include_directories(): .venv (and so numpy and pythran) may live inside
+  # the source tree, where meson refuses absolute include directories.
+  pythran_dep = declare_dependency(
+    # No BLAS: kernels must not call np.dot. No -march=native: wheels must run anywhere.
+    compile_args: ['-I' + incdir_numpy, '-I' + incdir_pythran, '-DENABLE_PYTHON_MODULE', '-D__PYTHRAN__=3', '-DPYTHRAN_BLAS_NONE',
+                   '-DNPY_NO_DEPRECATED_API=NPY_1_7_API_VERSION',
+                   '-Wno-unused-function', '-Wno-unused-variable', '-Wno-unused-local-typedefs',
+                   '-Wno-deprecated-declarations', '-Wno-cpp', '-Wno-int-in-bool-context'],
+  )
+endif
+
+subdir('mvt')
+summary({'pythran kernels': use_pythran}, section: 'mvt')

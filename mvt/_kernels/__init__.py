@@ -1,0 +1,95 @@
+"""The hot loops of mvt, as pythran-compatible Python.
+
+Each ``NAME.py`` here is both the source that meson compiles with pythran into the extension
+module ``mvt._kernels.NAME`` and, installed unchanged as ``mvt._kernels.NAME_py``, the plain Python
+fallback. :func:`load` picks one:
+
+- ``MVT_PURE_PYTHON=1`` forces the plain Python copies;
+- ``MVT_REQUIRE_COMPILED=1`` makes a missing compiled kernel an :class:`ImportError` (CI sets it);
+- otherwise the compiled kernel is used when it was built, else the plain copy.
+
+``BACKEND`` is ``"pythran"`` when the compiled kernels are in use and ``"python"`` otherwise. It is
+decided once, from the probe kernel ``_pnm``, so that every kernel of a session uses one backend.
+
+Kernels do not check bounds when compiled: a kernel is only ever called by a wrapper that has
+validated and normalised its arguments (dtype, contiguity, shape, index ranges).
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.machinery
+import os
+from types import ModuleType
+
+__all__ = ["BACKEND", "load"]
+
+_EXTENSION_SUFFIXES = tuple(importlib.machinery.EXTENSION_SUFFIXES)
+
+
+def _flag(name: str) -> bool:
+    return os.environ.get(name, "").strip().lower() not in ("", "0", "false", "no")
+
+
+def _compiled(name: str) -> ModuleType | None:
+    try:
+        module = importlib.import_module(f"{__name__}.{name}")
+    except ImportError:
+        return None
+    # In a source tree the plain NAME.py itself may be importable under the compiled name:
+    # only an extension module counts as compiled.
+    if not str(getattr(module, "__file__", "")).endswith(_EXTENSION_SUFFIXES):
+        return None
+    return module
+
+
+def _plain(name: str) -> ModuleType:
+    return importlib.import_module(f"{__name__}.{name}_py")
+
+
+def load(name: str, backend: str | None = None) -> ModuleType:
+    """Return the kernel module ``name`` for ``backend`` (default: :data:`BACKEND`).
+
+    Parameters
+    ----------
+    name : str
+        Kernel module name, e.g. ``"_pnm"``.
+    backend : {"pythran", "python"}, optional
+        Ask for one backend explicitly (the tests compare both).
+
+    Raises
+    ------
+    ImportError
+        If the compiled kernel is asked for (or required by ``MVT_REQUIRE_COMPILED``) and was not
+        built.
+    """
+    backend = BACKEND if backend is None else backend
+    if backend == "python":
+        return _plain(name)
+    if backend != "pythran":
+        raise ValueError(f"load: backend must be 'pythran' or 'python', got {backend!r}")
+    module = _compiled(name)
+    if module is None:
+        raise ImportError(
+            f"mvt: the compiled kernel mvt._kernels.{name} is not built; rebuild mvt with a C++ "
+            "compiler and pythran, or set MVT_PURE_PYTHON=1 to use the plain Python kernels"
+        )
+    return module
+
+
+def _decide_backend() -> str:
+    if _flag("MVT_PURE_PYTHON"):
+        if _flag("MVT_REQUIRE_COMPILED"):
+            raise ImportError("mvt: MVT_PURE_PYTHON and MVT_REQUIRE_COMPILED are both set")
+        return "python"
+    if _compiled("_pnm") is not None:
+        return "pythran"
+    if _flag("MVT_REQUIRE_COMPILED"):
+        raise ImportError(
+            "mvt: MVT_REQUIRE_COMPILED=1 but the compiled kernels are not built "
+            "(was mvt built without a C++ compiler or pythran?)"
+        )
+    return "python"
+
+
+BACKEND: str = _decide_backend()

@@ -1,0 +1,218 @@
+"""Argument checking and conversions shared by every mvt function (CONVENTIONS sections 3 and 4).
+
+Every error names the function and the argument, says what was expected and what was given, e.g.
+``ValueError: iblobs: argument 'connect' must be 4 or 8, got 6``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import numbers
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+log = logging.getLogger("mvt")
+
+__all__ = [
+    "as_float",
+    "check_choice",
+    "check_image",
+    "check_int",
+    "check_points",
+    "check_real",
+    "describe",
+    "dtype_range",
+    "log",
+    "round_half_away",
+]
+
+
+def describe(x: Any) -> str:
+    """A short description of ``x`` for an error message: its type, and shape/dtype for arrays."""
+    if isinstance(x, np.ndarray):
+        return f"an array of shape {x.shape} and dtype {x.dtype}"
+    if isinstance(x, (str, bytes)):
+        return repr(x) if len(x) < 40 else f"a {type(x).__name__} of length {len(x)}"
+    if isinstance(x, numbers.Number) or x is None:
+        return repr(x)
+    return f"a {type(x).__name__}"
+
+
+def check_image(
+    im: Any,
+    func: str,
+    name: str = "im",
+    *,
+    ndim: tuple[int, ...] = (2, 3),
+    planes: int | tuple[int, ...] | None = None,
+    min_size: int = 1,
+) -> np.ndarray:
+    """Return ``im`` as a NumPy array after checking it is an image.
+
+    Parameters
+    ----------
+    im : array_like
+        The candidate image: ``(H, W)`` or ``(H, W, P)``, any real dtype (bool, integer, float).
+    func, name : str
+        Function and argument names for the error message.
+    ndim : tuple of int, default (2, 3)
+        Allowed numbers of dimensions.
+    planes : int or tuple of int, optional
+        Allowed sizes of the third axis of a 3-D image (e.g. ``3`` for RGB only).
+    min_size : int, default 1
+        Smallest allowed height and width.
+
+    Raises
+    ------
+    TypeError
+        If ``im`` is not a real numeric array (strings, objects, complex numbers, None).
+    ValueError
+        If it has the wrong number of dimensions or planes, or is smaller than ``min_size``.
+    """
+    if im is None or isinstance(im, (str, bytes, dict, set)):
+        raise TypeError(f"{func}: argument {name!r} must be an image array, got {describe(im)}")
+    arr = np.asarray(im)
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(
+            f"{func}: argument {name!r} must be a real numeric image (bool, integer or float), "
+            f"got {describe(arr)}"
+        )
+    if arr.ndim not in ndim:
+        want = " or ".join(f"{d}-D" for d in ndim)
+        raise ValueError(f"{func}: argument {name!r} must be a {want} image, got {describe(arr)}")
+    if planes is not None and arr.ndim == 3:
+        allowed = (planes,) if isinstance(planes, int) else tuple(planes)
+        if arr.shape[2] not in allowed:
+            want = " or ".join(str(p) for p in allowed)
+            raise ValueError(
+                f"{func}: argument {name!r} must have {want} planes on its third axis, "
+                f"got {describe(arr)}"
+            )
+    if arr.shape[0] < min_size or arr.shape[1] < min_size:
+        raise ValueError(
+            f"{func}: argument {name!r} must be at least {min_size}x{min_size} pixels, "
+            f"got {describe(arr)}"
+        )
+    return arr
+
+
+def as_float(im: np.ndarray) -> np.ndarray:
+    """``im`` as float64 (no copy if it already is): integers keep their values, bool is 0/1."""
+    return np.asarray(im, dtype=np.float64)
+
+
+def dtype_range(dtype: Any) -> tuple[float, float]:
+    """The nominal value range of an image dtype: bool and floats (0, 1), integers their limits."""
+    dtype = np.dtype(dtype)
+    if dtype.kind == "b" or dtype.kind == "f":
+        return 0.0, 1.0
+    if dtype.kind in "iu":
+        info = np.iinfo(dtype)
+        return float(info.min), float(info.max)
+    raise TypeError(f"dtype_range: not an image dtype: {dtype}")
+
+
+def check_real(
+    x: Any,
+    func: str,
+    name: str,
+    *,
+    positive: bool = False,
+    nonnegative: bool = False,
+    finite: bool = True,
+) -> float:
+    """Return ``x`` as a Python float after checking it is a real scalar with the given sign."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (numbers.Real, np.ndarray)):
+        raise TypeError(f"{func}: argument {name!r} must be a real number, got {describe(x)}")
+    if isinstance(x, np.ndarray):
+        if x.size != 1 or x.dtype.kind not in "iuf":
+            raise TypeError(f"{func}: argument {name!r} must be a real number, got {describe(x)}")
+        x = x.item()
+    value = float(x)
+    if finite and not math.isfinite(value):
+        raise ValueError(f"{func}: argument {name!r} must be finite, got {value!r}")
+    if positive and not value > 0:
+        raise ValueError(f"{func}: argument {name!r} must be > 0, got {x!r}")
+    if nonnegative and not value >= 0:
+        raise ValueError(f"{func}: argument {name!r} must be >= 0, got {x!r}")
+    return value
+
+
+def check_int(
+    x: Any, func: str, name: str, *, min: int | None = None, max: int | None = None
+) -> int:
+    """Return ``x`` as a Python int; floats with an integral value (``5.0``) are accepted."""
+    if isinstance(x, (bool, np.bool_)):
+        raise TypeError(f"{func}: argument {name!r} must be an integer, got {describe(x)}")
+    if isinstance(x, np.ndarray) and x.size == 1:
+        x = x.item()
+    if isinstance(x, numbers.Integral):
+        value = int(x)
+    elif isinstance(x, numbers.Real) and math.isfinite(float(x)) and float(x).is_integer():
+        value = int(x)
+    elif isinstance(x, numbers.Real):
+        raise ValueError(f"{func}: argument {name!r} must be an integer, got {x!r}")
+    else:
+        raise TypeError(f"{func}: argument {name!r} must be an integer, got {describe(x)}")
+    if min is not None and value < min:
+        raise ValueError(f"{func}: argument {name!r} must be >= {min}, got {value}")
+    if max is not None and value > max:
+        raise ValueError(f"{func}: argument {name!r} must be <= {max}, got {value}")
+    return value
+
+
+def check_choice(value: Any, choices: Iterable[str], func: str, name: str) -> str:
+    """Return ``value`` (case-insensitive) if it is one of ``choices``; one message lists them."""
+    choices = tuple(choices)
+    if not isinstance(value, str):
+        raise TypeError(
+            f"{func}: argument {name!r} must be one of {', '.join(map(repr, choices))}, "
+            f"got {describe(value)}"
+        )
+    lowered = {c.lower(): c for c in choices}
+    try:
+        return lowered[value.lower()]
+    except KeyError:
+        raise ValueError(
+            f"{func}: argument {name!r} must be one of {', '.join(map(repr, choices))}, "
+            f"got {value!r}"
+        ) from None
+
+
+def check_points(
+    p: Any, func: str, name: str, *, ncols: int | tuple[int, ...] = 2, min_rows: int = 0
+) -> np.ndarray:
+    """Return a point set as a float64 ``(N, ncols)`` array (a single point may be 1-D).
+
+    NaN and infinite coordinates are rejected: they would silently poison every fit.
+    """
+    allowed = (ncols,) if isinstance(ncols, int) else tuple(ncols)
+    if p is None or isinstance(p, (str, bytes)):
+        raise TypeError(f"{func}: argument {name!r} must be an (N, {allowed[0]}) array of points, "
+                        f"got {describe(p)}")
+    arr = np.asarray(p)
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{func}: argument {name!r} must be a real (N, {allowed[0]}) array of "
+                        f"points, got {describe(arr)}")
+    arr = arr.astype(np.float64)
+    if arr.ndim == 1 and arr.shape[0] in allowed:
+        arr = arr[np.newaxis, :]
+    want = " or ".join(f"(N, {c})" for c in allowed)
+    if arr.ndim != 2 or arr.shape[1] not in allowed:
+        raise ValueError(f"{func}: argument {name!r} must be an {want} array of points, "
+                         f"got {describe(np.asarray(p))}")
+    if arr.shape[0] < min_rows:
+        raise ValueError(f"{func}: argument {name!r} needs at least {min_rows} points, "
+                         f"got {arr.shape[0]}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{func}: argument {name!r} contains NaN or infinite coordinates")
+    return arr
+
+
+def round_half_away(x: Any) -> np.ndarray:
+    """Round halves away from zero, as MATLAB's ``round`` (``numpy.round`` rounds them to even)."""
+    x = np.asarray(x, dtype=np.float64)
+    return np.sign(x) * np.floor(np.abs(x) + 0.5)

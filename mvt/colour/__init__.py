@@ -1,0 +1,3 @@
+"""Colour space and photometry."""
+
+__all__: list[str] = []

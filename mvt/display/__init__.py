@@ -1,0 +1,3 @@
+"""Image display and utilities."""
+
+__all__: list[str] = []

@@ -1,0 +1,3 @@
+"""Image feature extraction: blobs, moments, histograms, Harris corners, peaks."""
+
+__all__: list[str] = []

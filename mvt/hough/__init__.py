@@ -1,0 +1,3 @@
+"""The Hough transform for lines."""
+
+__all__: list[str] = []

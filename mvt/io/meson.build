@@ -1,0 +1,1 @@
+py.install_sources(['__init__.py', '_format.py', 'pnm.py'], subdir: 'mvt/io')

@@ -1,0 +1,1 @@
+py.install_sources(['__init__.py', 'gaussian.py', 'shapes.py'], subdir: 'mvt/kernels')

@@ -1,0 +1,3 @@
+"""Feature tracking and matching: ZNCC, template search, subpixel peaks."""
+
+__all__: list[str] = []

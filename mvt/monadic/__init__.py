@@ -1,0 +1,3 @@
+"""Monadic operations: gamma, greyscale, histogram normalisation, stretching."""
+
+__all__: list[str] = []

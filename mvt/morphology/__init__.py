@@ -1,0 +1,3 @@
+"""Non-linear neighbourhood operations: morphology, rank, statistics, generic windows."""
+
+__all__: list[str] = []

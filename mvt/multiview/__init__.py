@@ -1,0 +1,3 @@
+"""Image plane points and motion: homographies, the fundamental matrix, epipolar geometry."""
+
+__all__: list[str] = []

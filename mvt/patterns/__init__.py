@@ -1,0 +1,3 @@
+"""Test patterns and synthetic objects."""
+
+__all__: list[str] = []

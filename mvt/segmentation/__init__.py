@@ -1,0 +1,3 @@
+"""Image segmentation: labelling, k-means, rg colour segmentation."""
+
+__all__: list[str] = []

@@ -1,0 +1,3 @@
+"""Jupyter widgets behind the interactive display functions."""
+
+__all__: list[str] = []

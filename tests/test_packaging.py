@@ -1,0 +1,84 @@
+"""The package is what it claims to be: every file installed, every name reachable, cheap import."""
+
+from __future__ import annotations
+
+import ast
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import mvt
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _meson_listed(folder: Path) -> set[str]:
+    text = (folder / "meson.build").read_text()
+    names = set(re.findall(r"'([A-Za-z0-9_]+\.pyi?)'", text))
+    # kernels are listed by module name and copied / compiled from NAME.py
+    for block in re.findall(r"kernels = \[(.*?)\]", text, re.S):
+        names |= {f"{k}.py" for k in re.findall(r"'([A-Za-z0-9_]+)'", block)}
+    return names
+
+
+@pytest.mark.parametrize("folder", sorted(p.parent for p in (ROOT / "mvt").rglob("meson.build")),
+                         ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_python_file_is_listed_in_meson_build(folder):
+    # A .py missing from meson.build is missing from wheels and editable installs.
+    present = {p.name for p in folder.iterdir() if p.suffix in (".py", ".pyi")}
+    listed = _meson_listed(folder)
+    assert present - listed == set(), f"add these to {folder / 'meson.build'}"
+    assert listed - present == set(), f"{folder / 'meson.build'} lists missing files"
+
+
+def test_every_package_folder_has_a_meson_build():
+    for init in (ROOT / "mvt").rglob("__init__.py"):
+        assert (init.parent / "meson.build").is_file(), init.parent
+
+
+def test_build_requirements_match_makefile():
+    import tomllib
+
+    requires = tomllib.loads((ROOT / "pyproject.toml").read_text())["build-system"]["requires"]
+    line = re.search(r"^BUILD_DEPS := (.*)$", (ROOT / "Makefile").read_text(), re.M).group(1)
+    assert sorted(s.strip('"') for s in line.split()) == sorted(requires)
+
+
+def test_every_top_level_name_resolves():
+    missing = [n for n in mvt.__all__ if not hasattr(mvt, n)]
+    assert missing == []
+
+
+def test_stub_lists_the_same_names():
+    tree = ast.parse((ROOT / "mvt" / "__init__.pyi").read_text())
+    stub = {a.asname or a.name for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
+            and node.level == 1 and node.module for a in node.names}
+    assert stub == set(mvt._SUBPACKAGE_OF)
+
+
+def test_each_name_lives_in_its_subpackage():
+    for name, pkg in mvt._SUBPACKAGE_OF.items():
+        obj = getattr(mvt, name)
+        assert getattr(obj, "__module__", "").startswith(f"mvt.{pkg}"), (name, obj.__module__)
+
+
+def test_import_is_cheap():
+    # `import mvt` must not import numpy's users: the chapters load on first use.
+    code = "import sys, mvt; print(sorted(m for m in sys.modules if m.startswith('mvt')))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "['mvt']"
+
+
+def test_backend_is_reported():
+    assert mvt.BACKEND in ("pythran", "python")
+
+
+def test_pure_python_flag_forces_plain_kernels():
+    code = "import mvt; print(mvt.BACKEND)"
+    env = {"MVT_PURE_PYTHON": "1", "PATH": "/usr/bin:/bin"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                         check=True)
+    assert out.stdout.strip() == "python"

@@ -1,0 +1,1 @@
+"""One module per chapter; each defines checks with ``@validation.harness.check``."""
