@@ -17,10 +17,11 @@ from typing import Any
 
 __version__ = "0.1.0"
 
-# name -> subpackage that defines it (the manual's chapters, CONVENTIONS section 2)
+# name -> subpackage that defines it (the manual's chapters, CONVENTIONS section 2). The camera
+# chapter is `cameras`, not `camera`: `mvt.camera` is the manual's function camera().
 _SUBPACKAGE_OF: dict[str, str] = {}
 for _pkg, _names in {
-    "camera": "pulnix CameraParams camcalp camcalp_c camera gcamera camcald camcalt invcamcal "
+    "cameras": "pulnix CameraParams camcalp camcalp_c camera gcamera camcald camcalt invcamcal "
               "visjac_p transl trotx troty trotz",
     "multiview": "homography homtrans invhomog fmatrix frefine epidist epiline",
     "kernels": "kgauss kdgauss kdog klaplace klog kcircle",

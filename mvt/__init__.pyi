@@ -1,132 +1,117 @@
 """Type stub for mvt's lazily loaded top-level names (kept in step with mvt/__init__.py)."""
 
-from .camera import (
-    CameraParams as CameraParams,
-    camcald as camcald,
-    camcalp as camcalp,
-    camcalp_c as camcalp_c,
-    camcalt as camcalt,
-    camera as camera,
-    gcamera as gcamera,
-    invcamcal as invcamcal,
-    pulnix as pulnix,
-    transl as transl,
-    trotx as trotx,
-    troty as troty,
-    trotz as trotz,
-    visjac_p as visjac_p,
-)
-from .colour import (
-    blackbody as blackbody,
-    ccdresponse as ccdresponse,
-    ccxyz as ccxyz,
-    cmfxyz as cmfxyz,
-    rgb2xyz as rgb2xyz,
-    rluminos as rluminos,
-    solar as solar,
-)
-from .display import (
-    idisp as idisp,
-    idisp2 as idisp2,
-    iroi as iroi,
-    xv as xv,
-)
-from .features import (
-    HarrisParams as HarrisParams,
-    iblobs as iblobs,
-    iharris as iharris,
-    ihist as ihist,
-    imoments as imoments,
-    markfeatures as markfeatures,
-    max2d as max2d,
-    mpq as mpq,
-    npq as npq,
-    upq as upq,
-)
-from .filters import (
-    icanny as icanny,
-    ilaplace as ilaplace,
-    ipyramid as ipyramid,
-    ishrink as ishrink,
-    ismooth as ismooth,
-    isobel as isobel,
-    zcross as zcross,
-)
-from .hough import (
-    HoughParams as HoughParams,
-    houghoverlay as houghoverlay,
-    houghpeaks as houghpeaks,
-    houghshow as houghshow,
-    ihough as ihough,
-    ihough_xy as ihough_xy,
-)
-from .io import (
-    FormatError as FormatError,
-    firewire as firewire,
-    loadinr as loadinr,
-    loadpgm as loadpgm,
-    loadppm as loadppm,
-    pnmfilt as pnmfilt,
-    saveinr as saveinr,
-    savepnm as savepnm,
-    webcam as webcam,
-    yuv2rgb as yuv2rgb,
-    yuv2rgb2 as yuv2rgb2,
-    yuvopen as yuvopen,
-    yuvread as yuvread,
-    yuvwrite as yuvwrite,
-)
-from .kernels import (
-    kcircle as kcircle,
-    kdgauss as kdgauss,
-    kdog as kdog,
-    kgauss as kgauss,
-    klaplace as klaplace,
-    klog as klog,
-)
-from .matching import (
-    imatch as imatch,
-    isimilarity as isimilarity,
-    subpixel as subpixel,
-    zncc as zncc,
-)
-from .monadic import (
-    igamma as igamma,
-    imono as imono,
-    inormhist as inormhist,
-    istretch as istretch,
-)
-from .morphology import (
-    iclose as iclose,
-    imorph as imorph,
-    iopen as iopen,
-    irank as irank,
-    ivar as ivar,
-    iwindow as iwindow,
-)
-from .multiview import (
-    epidist as epidist,
-    epiline as epiline,
-    fmatrix as fmatrix,
-    frefine as frefine,
-    homography as homography,
-    homtrans as homtrans,
-    invhomog as invhomog,
-)
-from .patterns import (
-    mkcube as mkcube,
-    mkcube2 as mkcube2,
-    testpattern as testpattern,
-)
-from .segmentation import (
-    colordistance as colordistance,
-    colorseg as colorseg,
-    ilabel as ilabel,
-    kmeans as kmeans,
-    trainseg as trainseg,
-)
-
-from . import camera, colour, display, features, filters, hough, io, kernels, matching, monadic, morphology, multiview, patterns, segmentation, widgets
+from . import cameras as cameras
+from . import colour as colour
+from . import display as display
+from . import features as features
+from . import filters as filters
+from . import hough as hough
+from . import io as io
+from . import kernels as kernels
+from . import matching as matching
+from . import monadic as monadic
+from . import morphology as morphology
+from . import multiview as multiview
+from . import patterns as patterns
+from . import segmentation as segmentation
+from . import widgets as widgets
+from .cameras import CameraParams as CameraParams
+from .cameras import camcald as camcald
+from .cameras import camcalp as camcalp
+from .cameras import camcalp_c as camcalp_c
+from .cameras import camcalt as camcalt
+from .cameras import camera as camera
+from .cameras import gcamera as gcamera
+from .cameras import invcamcal as invcamcal
+from .cameras import pulnix as pulnix
+from .cameras import transl as transl
+from .cameras import trotx as trotx
+from .cameras import troty as troty
+from .cameras import trotz as trotz
+from .cameras import visjac_p as visjac_p
+from .colour import blackbody as blackbody
+from .colour import ccdresponse as ccdresponse
+from .colour import ccxyz as ccxyz
+from .colour import cmfxyz as cmfxyz
+from .colour import rgb2xyz as rgb2xyz
+from .colour import rluminos as rluminos
+from .colour import solar as solar
+from .display import idisp as idisp
+from .display import idisp2 as idisp2
+from .display import iroi as iroi
+from .display import xv as xv
+from .features import HarrisParams as HarrisParams
+from .features import iblobs as iblobs
+from .features import iharris as iharris
+from .features import ihist as ihist
+from .features import imoments as imoments
+from .features import markfeatures as markfeatures
+from .features import max2d as max2d
+from .features import mpq as mpq
+from .features import npq as npq
+from .features import upq as upq
+from .filters import icanny as icanny
+from .filters import ilaplace as ilaplace
+from .filters import ipyramid as ipyramid
+from .filters import ishrink as ishrink
+from .filters import ismooth as ismooth
+from .filters import isobel as isobel
+from .filters import zcross as zcross
+from .hough import HoughParams as HoughParams
+from .hough import houghoverlay as houghoverlay
+from .hough import houghpeaks as houghpeaks
+from .hough import houghshow as houghshow
+from .hough import ihough as ihough
+from .hough import ihough_xy as ihough_xy
+from .io import FormatError as FormatError
+from .io import firewire as firewire
+from .io import loadinr as loadinr
+from .io import loadpgm as loadpgm
+from .io import loadppm as loadppm
+from .io import pnmfilt as pnmfilt
+from .io import saveinr as saveinr
+from .io import savepnm as savepnm
+from .io import webcam as webcam
+from .io import yuv2rgb as yuv2rgb
+from .io import yuv2rgb2 as yuv2rgb2
+from .io import yuvopen as yuvopen
+from .io import yuvread as yuvread
+from .io import yuvwrite as yuvwrite
+from .kernels import kcircle as kcircle
+from .kernels import kdgauss as kdgauss
+from .kernels import kdog as kdog
+from .kernels import kgauss as kgauss
+from .kernels import klaplace as klaplace
+from .kernels import klog as klog
+from .matching import imatch as imatch
+from .matching import isimilarity as isimilarity
+from .matching import subpixel as subpixel
+from .matching import zncc as zncc
+from .monadic import igamma as igamma
+from .monadic import imono as imono
+from .monadic import inormhist as inormhist
+from .monadic import istretch as istretch
+from .morphology import iclose as iclose
+from .morphology import imorph as imorph
+from .morphology import iopen as iopen
+from .morphology import irank as irank
+from .morphology import ivar as ivar
+from .morphology import iwindow as iwindow
+from .multiview import epidist as epidist
+from .multiview import epiline as epiline
+from .multiview import fmatrix as fmatrix
+from .multiview import frefine as frefine
+from .multiview import homography as homography
+from .multiview import homtrans as homtrans
+from .multiview import invhomog as invhomog
+from .patterns import mkcube as mkcube
+from .patterns import mkcube2 as mkcube2
+from .patterns import testpattern as testpattern
+from .segmentation import colordistance as colordistance
+from .segmentation import colorseg as colorseg
+from .segmentation import ilabel as ilabel
+from .segmentation import kmeans as kmeans
+from .segmentation import trainseg as trainseg
 
 __version__: str
 BACKEND: str

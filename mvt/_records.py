@@ -156,8 +156,8 @@ class RecordArray(Sequence):
         head, rows = self._table(limit=20)
         widths = [max([len(h)] + [len(r[j]) for r in rows]) for j, h in enumerate(head)]
         lines = [f"{type(self).__name__} of {self._n} {self._record_name.lower()}(s)"]
-        lines.append("  ".join(h.rjust(w) for h, w in zip(head, widths)))
-        lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in rows]
+        lines.append("  ".join(h.rjust(w) for h, w in zip(head, widths, strict=True)))
+        lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
         if self._n > len(rows):
             lines.append(f"... {self._n - len(rows)} more")
         return "\n".join(lines)

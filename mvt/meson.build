@@ -3,7 +3,7 @@
 py.install_sources(['__init__.py', '__init__.pyi', '_data.py', '_util.py', '_records.py', 'py.typed'],
                    subdir: 'mvt')
 
-foreach pkg : ['_kernels', 'camera', 'multiview', 'kernels', 'filters', 'monadic', 'morphology',
+foreach pkg : ['_kernels', 'cameras', 'multiview', 'kernels', 'filters', 'monadic', 'morphology',
                'segmentation', 'features', 'hough', 'matching', 'colour', 'io', 'patterns',
                'display', 'widgets']
   subdir(pkg)

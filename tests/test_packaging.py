@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def _meson_listed(folder: Path) -> set[str]:
     text = (folder / "meson.build").read_text()
-    names = set(re.findall(r"'([A-Za-z0-9_]+\.pyi?)'", text))
+    names = set(re.findall(r"(?<!\+ )'([A-Za-z0-9_]+\.pyi?)'", text))
     # kernels are listed by module name and copied / compiled from NAME.py
     for block in re.findall(r"kernels = \[(.*?)\]", text, re.S):
         names |= {f"{k}.py" for k in re.findall(r"'([A-Za-z0-9_]+)'", block)}

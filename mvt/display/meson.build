@@ -1,1 +1,1 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/display')
+py.install_sources(['__init__.py', 'roi.py', 'show.py', 'viewer.py'], subdir: 'mvt/display')

@@ -1,1 +1,2 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/features')
+py.install_sources(['__init__.py', 'blobs.py', 'harris.py', 'histogram.py', 'marks.py',
+                    'moments.py', 'peaks.py'], subdir: 'mvt/features')

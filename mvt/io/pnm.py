@@ -1,10 +1,10 @@
 """PNM image files: loadpgm, loadppm, savepnm.
 
-Reads plain (P2, P3) and raw (P5, P6) files with any maxval from 1 to 65535; samples above 255 are
-16-bit big-endian as the Netpbm format specifies. Comments (``#`` to the end of the line) may stand
-anywhere in the header and, in plain files, between samples (as libnetpbm accepts them). A
-malformed file raises :class:`~mvt.io.FormatError` with the byte offset; a reader allocates at most a
-small multiple of the file's own size, whatever its header says.
+Reads plain (P2, P3) and raw (P5, P6) files with any maxval from 1 to 65535; samples above 255
+are 16-bit big-endian as the Netpbm format specifies. Comments (``#`` to the end of the line) may
+stand anywhere in the header and, in plain files, between samples (as libnetpbm accepts them). A
+malformed file raises :class:`~mvt.io.FormatError` with the byte offset; a reader allocates at
+most a small multiple of the file's own size, whatever its header says.
 
 References
 ----------
@@ -172,7 +172,7 @@ def _stack(func: str, images: list[np.ndarray], paths: list[Path]) -> np.ndarray
     if len(images) == 1:
         return images[0]
     first = images[0]
-    for im, p in zip(images, paths):
+    for im, p in zip(images, paths, strict=True):
         if im.shape != first.shape or im.dtype != first.dtype:
             raise ValueError(f"{func}: the matched files differ in size or depth: {paths[0]} is "
                              f"{first.shape} {first.dtype}, {p} is {im.shape} {im.dtype}")

@@ -1,0 +1,3 @@
+"""(being written: see the features issue)."""
+
+__all__: list[str] = []
