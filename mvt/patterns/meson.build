@@ -1,1 +1,1 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/patterns')
+py.install_sources(['__init__.py', 'cube.py', 'testpattern.py'], subdir: 'mvt/patterns')
