@@ -1,3 +1,6 @@
-"""Image filtering: smoothing, gradients, pyramids, Canny, zero crossings."""
+"""Image filtering (manual: linear filtering and edge detection): ismooth, ilaplace, isobel,
+ipyramid, ishrink, icanny, zcross."""
 
-__all__: list[str] = []
+from .linear import SobelGradients, ilaplace, ipyramid, ishrink, ismooth, isobel
+
+__all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]

@@ -1,1 +1,1 @@
-py.install_sources(['__init__.py', '_conv.py'], subdir: 'mvt/filters')
+py.install_sources(['__init__.py', '_conv.py', 'linear.py'], subdir: 'mvt/filters')

@@ -1,0 +1,385 @@
+"""Linear filters: ismooth, ilaplace, isobel, ipyramid, ishrink.
+
+Every filter here is MATLAB's ``conv2(im, K, 'same')`` as Release 2 used it: a true convolution
+(the kernel is flipped), zero padding outside the image (so borders darken), the result the same
+size as the image (:mod:`mvt.filters._conv`). The Gaussian and Sobel kernels are separable, so
+they are applied as two 1-D passes (``scipy.ndimage.convolve1d``, compiled C) instead of one 2-D
+convolution; the result is the same up to rounding.
+
+Every computed image is float64, whatever the input dtype (CONVENTIONS 3): uint8 input never
+wraps or saturates.
+
+References
+----------
+Machine Vision Toolbox Release 2 manual: ismooth, ilaplace, isobel, ipyramid, ishrink.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, NamedTuple
+
+import numpy as np
+from scipy import ndimage
+
+from .._util import check_image, check_int, check_real, describe
+from ._conv import conv2
+
+__all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
+
+
+def _gauss1d(sigma: float) -> np.ndarray:
+    """The 1-D factor ``g`` of ``kgauss(sigma) == outer(g, g)``: half-width ``ceil(2 sigma)``,
+    unit sum."""
+    w = math.ceil(2 * sigma)
+    x = np.arange(-w, w + 1, dtype=np.float64)
+    g = np.exp(-(x**2) / (2 * sigma**2))
+    return g / g.sum()
+
+
+def _float_input(im: np.ndarray) -> np.ndarray:
+    # ndimage reads integer and float32 input directly and computes in double; bool it rejects.
+    return im.astype(np.float64) if im.dtype.kind == "b" else im
+
+
+def _smooth(im: np.ndarray, sigma: float) -> np.ndarray:
+    """``conv2(im, kgauss(sigma), 'same')`` on every plane, as two 1-D passes (float64)."""
+    g = _gauss1d(sigma)
+    out = ndimage.convolve1d(_float_input(im), g, axis=0, output=np.float64,
+                             mode="constant", cval=0.0)
+    # in place: convolve1d buffers each line, so input and output may be the same array
+    return ndimage.convolve1d(out, g, axis=1, output=out, mode="constant", cval=0.0)
+
+
+def ismooth(im: Any, sigma: float) -> np.ndarray:
+    """Gaussian smoothing of every plane of an image.
+
+    Each plane is convolved with ``kgauss(sigma)`` (half-width ``ceil(2*sigma)``, unit sum), with
+    zero padding outside the image, as MATLAB ``conv2(im, K, 'same')``: pixels within
+    ``ceil(2*sigma)`` of the border are darkened by the black surround.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        Image of any real dtype (uint8 keeps its 0..255 values).
+    sigma : float
+        Standard deviation of the Gaussian in pixels, > 0.
+
+    Returns
+    -------
+    (H, W) or (H, W, P) ndarray of float64
+        The smoothed image.
+
+    Raises
+    ------
+    TypeError
+        If ``im`` is not a real numeric array or ``sigma`` is not a real number.
+    ValueError
+        If ``im`` is not 2-D or 3-D or ``sigma`` is not > 0.
+
+    See Also
+    --------
+    mvt.kgauss, scipy.ndimage.gaussian_filter
+
+    Notes
+    -----
+    The kernel is separable, ``kgauss(sigma) == outer(g, g)``, so the filter runs as a column pass
+    and a row pass with the 1-D factor ``g``: ``2(2w+1)`` instead of ``(2w+1)**2`` multiplications
+    per pixel. It equals ``scipy.ndimage.convolve(im, mvt.kgauss(sigma), mode='constant')`` to
+    rounding (``validation/checks/filters.py``).
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``ismooth``.
+
+    Examples
+    --------
+    >>> import numpy as np, mvt
+    >>> im = np.zeros((7, 7)); im[3, 3] = 1
+    >>> out = ismooth(im, 1)                # the impulse response is the kernel itself
+    >>> bool(np.allclose(out[1:6, 1:6], mvt.kgauss(1)))
+    True
+    >>> ismooth(np.full((3, 3), 255, np.uint8), 1)[1, 1] < 255   # zero border darkens
+    np.True_
+    """
+    im = check_image(im, "ismooth")
+    sigma = check_real(sigma, "ismooth", "sigma", positive=True)
+    return _smooth(im, sigma)
+
+
+def ilaplace(im: Any) -> np.ndarray:
+    """Laplacian filtering of every plane of an image.
+
+    Each plane is convolved with ``klaplace() = [[0, -1, 0], [-1, 4, -1], [0, -1, 0]]`` with zero
+    padding outside the image, as MATLAB ``conv2(im, klaplace, 'same')``. The centre weight is
+    positive, so the result is ``4 I(y, x)`` minus the four neighbours: positive on the bright
+    side of an edge, negative on the dark side.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        Image of any real dtype.
+
+    Returns
+    -------
+    (H, W) or (H, W, P) ndarray of float64
+
+    Raises
+    ------
+    TypeError
+        If ``im`` is not a real numeric array.
+    ValueError
+        If ``im`` is not 2-D or 3-D.
+
+    See Also
+    --------
+    mvt.klaplace, mvt.klog, zcross
+
+    Notes
+    -----
+    The five-point stencil is computed with array shifts (four subtractions per pixel), which is
+    exactly the 3x3 convolution with zero padding.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``ilaplace``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ilaplace(np.ones((3, 4)))     # inside a constant region 0; the zero border shows
+    array([[2., 1., 1., 2.],
+           [1., 0., 0., 1.],
+           [2., 1., 1., 2.]])
+    """
+    im = check_image(im, "ilaplace")
+    im = np.asarray(im, dtype=np.float64)
+    out = 4.0 * im
+    out[1:] -= im[:-1]
+    out[:-1] -= im[1:]
+    out[:, 1:] -= im[:, :-1]
+    out[:, :-1] -= im[:, 1:]
+    return out
+
+
+class SobelGradients(NamedTuple):
+    """The two gradient images of :func:`isobel` (``gradients=True``), float64, image-sized.
+
+    ``ih`` is the horizontal gradient (positive where intensity increases to the right, i.e. with
+    the column ``x``), ``iv`` the vertical gradient (positive where it increases downward, with the
+    row ``y``).
+    """
+
+    ih: np.ndarray
+    iv: np.ndarray
+
+
+def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | SobelGradients:
+    """Sobel gradient magnitude, or the horizontal and vertical gradients, of a greyscale image.
+
+    Parameters
+    ----------
+    im : (H, W) array_like
+        Greyscale image of any real dtype.
+    Dx : 2-D array_like, optional
+        An x-derivative kernel used instead of the Sobel kernel; its transpose is the
+        y-derivative kernel. Both are convolved (flipped) with the image, like the default.
+    gradients : bool, default False
+        ``False``: return the gradient magnitude ``sqrt(ih**2 + iv**2)`` (the manual's
+        ``Is = isobel(I)``). ``True``: return both gradients as a :class:`SobelGradients` named
+        tuple ``(ih, iv)`` (the manual's ``[ih, iv] = isobel(I)``).
+
+    Returns
+    -------
+    (H, W) ndarray of float64, or SobelGradients
+        The magnitude, or ``SobelGradients(ih, iv)``.
+
+    Raises
+    ------
+    TypeError
+        If ``im`` or ``Dx`` is not a real numeric array.
+    ValueError
+        If ``im`` is not 2-D (use :func:`mvt.imono` first for colour) or ``Dx`` is not a
+        non-empty 2-D kernel.
+
+    Notes
+    -----
+    The default horizontal kernel is the manual's ``[[-1, 0, 1], [-2, 0, 2], [-1, 0, 1]]``
+    *correlated* with the image (Release 2 stored it flipped and convolved it, which is the same):
+
+    ``ih(y, x) = [I(y-1, x+1) + 2 I(y, x+1) + I(y+1, x+1)] - [I(y-1, x-1) + 2 I(y, x-1) + I(y+1, x-1)]``
+
+    so a ramp rising by 1 grey level per pixel to the right gives ``ih = 8`` (the Sobel kernel is
+    not normalised, as in the manual, OpenCV and SciPy). Outside the image is zero (MATLAB
+    ``conv2(..., 'same')``), so the border rows and columns see an edge against black. The Sobel
+    kernel is separable and runs as 1-D passes.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``isobel``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> ramp = np.tile(np.arange(5.0), (5, 1))         # increases to the right
+    >>> ih, iv = isobel(ramp, gradients=True)
+    >>> float(ih[2, 2]), float(iv[2, 2])
+    (8.0, 0.0)
+    >>> float(isobel(ramp)[2, 2])
+    8.0
+    """
+    im = check_image(im, "isobel", ndim=(2,))
+    if not isinstance(gradients, (bool, np.bool_)):
+        raise TypeError(f"isobel: argument 'gradients' must be True or False, "
+                        f"got {describe(gradients)}")
+    if Dx is None:
+        src = _float_input(im)
+        opts = {"mode": "constant", "cval": 0.0}
+        # sh = [1, 2, 1]^T (x) [1, 0, -1] convolved == [-1, 0, 1] correlated along the rows
+        diff, smooth = np.array([1.0, 0.0, -1.0]), np.array([1.0, 2.0, 1.0])
+        ih = ndimage.convolve1d(src, smooth, axis=0, output=np.float64, **opts)
+        ndimage.convolve1d(ih, diff, axis=1, output=ih, **opts)
+        iv = ndimage.convolve1d(src, diff, axis=0, output=np.float64, **opts)
+        ndimage.convolve1d(iv, smooth, axis=1, output=iv, **opts)
+    else:
+        if Dx is None or isinstance(Dx, (str, bytes)):
+            raise TypeError(f"isobel: argument 'Dx' must be a 2-D kernel, got {describe(Dx)}")
+        k = np.asarray(Dx)
+        if k.dtype.kind not in "biuf":
+            raise TypeError(f"isobel: argument 'Dx' must be a real 2-D kernel, got {describe(k)}")
+        if k.ndim != 2 or k.size == 0:
+            raise ValueError(f"isobel: argument 'Dx' must be a non-empty 2-D kernel, "
+                             f"got {describe(k)}")
+        if not np.all(np.isfinite(k)):
+            raise ValueError("isobel: argument 'Dx' must be finite")
+        ih = conv2(im, k)
+        iv = conv2(im, k.T)
+    if gradients:
+        return SobelGradients(ih, iv)
+    np.multiply(ih, ih, out=ih)
+    np.multiply(iv, iv, out=iv)
+    ih += iv
+    return np.sqrt(ih, out=ih)
+
+
+def _subsample(im: np.ndarray, sigma: float, step: int) -> np.ndarray:
+    """Smooth with ``kgauss(sigma)`` and keep every ``step``-th row and column from the first."""
+    g = _gauss1d(sigma)
+    opts = {"mode": "constant", "cval": 0.0}
+    # only the kept rows are needed from the second pass: subsample between the passes
+    rows = ndimage.convolve1d(_float_input(im), g, axis=0, output=np.float64, **opts)[::step]
+    return ndimage.convolve1d(rows, g, axis=1, output=np.float64, **opts)[:, ::step].copy()
+
+
+def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray]:
+    """Gaussian pyramid: repeated smoothing and decimation by 2.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        Image of any real dtype; every plane is processed.
+    sigma : float, default 1
+        Standard deviation of the Gaussian applied before each decimation, pixels, > 0.
+    N : int, optional
+        Number of decimation steps, >= 0. Default: as many as it takes to reach a 1x1 image,
+        ``ceil(log2(max(H, W)))``.
+
+    Returns
+    -------
+    list of N+1 ndarrays of float64
+        ``p[0]`` is the input (as float64, a copy); ``p[i+1]`` is ``p[i]`` smoothed with
+        ``kgauss(sigma)`` (zero padding, as :func:`ismooth`) with its even-numbered rows and
+        columns kept, so its size is ``ceil(h/2) x ceil(w/2)`` of the previous level.
+
+    Raises
+    ------
+    TypeError
+        If an argument has the wrong type.
+    ValueError
+        If ``im`` is not 2-D or 3-D, ``sigma`` is not > 0 or ``N`` is negative.
+
+    See Also
+    --------
+    ishrink, ismooth, mvt.kgauss
+
+    Notes
+    -----
+    The manual says that without ``N`` the decomposition "continues down to a 1x1 image".
+    Release 2's code instead took ``floor(log2(min(H, W)))`` steps, which stops at 1x1 only for
+    square power-of-two images (a 600x600 image ended at 2x2); mvt follows the manual and gives the
+    same levels as Release 2 whenever Release 2 reached 1x1. Release 2 accepted only greyscale
+    images; mvt processes every plane.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``ipyramid``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> p = ipyramid(np.ones((512, 512)))
+    >>> len(p), p[1].shape, p[-1].shape
+    (10, (256, 256), (1, 1))
+    >>> [q.shape[0] for q in ipyramid(np.ones((600, 300)))]
+    [600, 300, 150, 75, 38, 19, 10, 5, 3, 2, 1]
+    """
+    im = check_image(im, "ipyramid")
+    sigma = check_real(sigma, "ipyramid", "sigma", positive=True)
+    if N is None:
+        N = math.ceil(math.log2(max(im.shape[0], im.shape[1])))
+    N = check_int(N, "ipyramid", "N", min=0)
+    pyramid = [np.array(im, dtype=np.float64)]
+    for _ in range(N):
+        pyramid.append(_subsample(pyramid[-1], sigma, 2))
+    return pyramid
+
+
+def ishrink(im: Any, sigma: float = 2, N: int = 2) -> np.ndarray:
+    """Smooth and decimate an image: a lower-resolution version.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        Image of any real dtype; every plane is processed.
+    sigma : float, default 2
+        Standard deviation of the Gaussian smoothing, pixels, > 0 (the manual's default).
+    N : int, default 2
+        Decimation factor, >= 1: rows and columns ``0, N, 2N, ...`` are kept.
+
+    Returns
+    -------
+    (ceil(H/N), ceil(W/N)[, P]) ndarray of float64
+
+    Raises
+    ------
+    TypeError
+        If an argument has the wrong type.
+    ValueError
+        If ``im`` is not 2-D or 3-D, ``sigma`` is not > 0 or ``N`` < 1.
+
+    See Also
+    --------
+    ipyramid, ismooth
+
+    Notes
+    -----
+    The image is first smoothed as :func:`ismooth` (``kgauss(sigma)``, zero padding). The manual
+    gives the default ``sigma = 2``; Release 2's code used ``sigma = 1``. mvt follows the manual
+    (docs/differences-from-r2.md): pass ``sigma=1`` for Release 2's default result.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``ishrink``.
+
+    Examples
+    --------
+    The manual's example, on a 512x512 image:
+
+    >>> import numpy as np
+    >>> ishrink(np.zeros((512, 512), np.uint8), 2, 4).shape
+    (128, 128)
+    """
+    im = check_image(im, "ishrink")
+    sigma = check_real(sigma, "ishrink", "sigma", positive=True)
+    N = check_int(N, "ishrink", "N", min=1)
+    return _subsample(im, sigma, N)

@@ -1,0 +1,218 @@
+"""Linear filters: ismooth, ilaplace, isobel, ipyramid, ishrink (manual section "ismooth" etc.).
+
+Expected values come from independent computations: scipy.signal.convolve2d (MATLAB conv2
+'same' for odd kernels), hand-worked stencils, or closed forms.
+"""
+
+import doctest
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+from scipy.signal import convolve2d
+
+import mvt
+import mvt._data
+from mvt.filters import linear
+
+SOBEL_X = np.array([[-1.0, 0, 1], [-2, 0, 2], [-1, 0, 1]])  # the manual's kernel (correlation)
+
+
+def same(im, k):
+    """MATLAB conv2(im, k, 'same') for an odd kernel, by scipy.signal."""
+    return convolve2d(np.asarray(im, float), k, mode="same", boundary="fill")
+
+
+@pytest.fixture(scope="module")
+def camera():
+    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+
+
+def test_doctests():
+    result = doctest.testmod(linear, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0 and result.failed == 0
+
+
+# ---------------------------------------------------------------- ismooth
+@pytest.mark.parametrize("sigma", [0.5, 1, 1.3, 2, 4])
+def test_ismooth_is_conv2_with_kgauss(sigma):
+    im = np.random.default_rng(0).integers(0, 256, (23, 31)).astype(np.uint8)
+    np.testing.assert_allclose(mvt.ismooth(im, sigma), same(im, mvt.kgauss(sigma)), atol=1e-10)
+
+
+def test_ismooth_manual_example(camera):
+    out = mvt.ismooth(camera, 4)
+    assert out.shape == (512, 512) and out.dtype == np.float64
+    # away from the border, a unit-sum kernel keeps the mean; the zero border darkens the edge
+    inner = same(camera, mvt.kgauss(4))
+    np.testing.assert_allclose(out, inner, atol=1e-9)
+    assert out[0, 0] < out[20, 20] or camera[0, 0] == 0
+
+
+def test_ismooth_every_plane_and_dtypes():
+    rng = np.random.default_rng(1)
+    rgb = rng.integers(0, 65536, (9, 8, 3)).astype(np.uint16)
+    out = mvt.ismooth(rgb, 1)
+    assert out.dtype == np.float64 and out.shape == rgb.shape
+    for p in range(3):
+        np.testing.assert_allclose(out[..., p], same(rgb[..., p], mvt.kgauss(1)), atol=1e-8)
+    # no wrap or saturation: a bright uint8 impulse keeps its full energy
+    im = np.zeros((9, 9), np.uint8)
+    im[4, 4] = 255
+    assert mvt.ismooth(im, 1).sum() == pytest.approx(255.0)
+    b = mvt.ismooth(np.eye(5, dtype=bool), 1)
+    np.testing.assert_allclose(b, mvt.ismooth(np.eye(5), 1))
+    np.testing.assert_allclose(mvt.ismooth(rgb.astype(np.float32), 1), out, rtol=1e-6)
+
+
+def test_ismooth_kernel_larger_than_image():
+    im = np.arange(6.0).reshape(2, 3)
+    np.testing.assert_allclose(mvt.ismooth(im, 3), same(im, mvt.kgauss(3)), atol=1e-12)
+
+
+def test_ismooth_errors():
+    with pytest.raises(ValueError, match="ismooth: argument 'sigma' must be > 0"):
+        mvt.ismooth(np.ones((3, 3)), 0)
+    with pytest.raises(TypeError, match="ismooth: argument 'sigma'"):
+        mvt.ismooth(np.ones((3, 3)), "2")
+    with pytest.raises(ValueError, match="ismooth: argument 'im'"):
+        mvt.ismooth(np.ones(3), 1)
+    with pytest.raises(TypeError, match="ismooth: argument 'im'"):
+        mvt.ismooth(np.ones((3, 3), complex), 1)
+
+
+images = arrays(np.float64, st.tuples(st.integers(1, 12), st.integers(1, 12)),
+                elements=st.floats(-1e3, 1e3))
+
+
+@given(images, images.map(lambda a: a[::-1]), st.floats(-5, 5), st.floats(0.3, 3))
+def test_ismooth_is_linear(a, b, alpha, sigma):
+    if a.shape != b.shape:
+        b = np.resize(b, a.shape)
+    lhs = mvt.ismooth(alpha * a + b, sigma)
+    rhs = alpha * mvt.ismooth(a, sigma) + mvt.ismooth(b, sigma)
+    np.testing.assert_allclose(lhs, rhs, atol=1e-9 * (1 + np.abs(a).max() + np.abs(b).max()))
+
+
+@given(images, st.floats(0.3, 3))
+def test_ismooth_separable_equals_2d_kernel(a, sigma):
+    np.testing.assert_allclose(mvt.ismooth(a, sigma), same(a, mvt.kgauss(sigma)),
+                               atol=1e-10 * (1 + np.abs(a).max()))
+
+
+# ---------------------------------------------------------------- ilaplace
+def test_ilaplace_is_conv2_with_klaplace():
+    rng = np.random.default_rng(2)
+    im = rng.random((10, 13, 3))
+    out = mvt.ilaplace(im)
+    for p in range(3):
+        np.testing.assert_allclose(out[..., p], same(im[..., p], mvt.klaplace()), atol=1e-13)
+
+
+def test_ilaplace_hand_values():
+    im = np.zeros((5, 5), np.uint8)
+    im[2, 2] = 200
+    out = mvt.ilaplace(im)
+    assert out[2, 2] == 800 and out[1, 2] == out[2, 1] == out[3, 2] == out[2, 3] == -200
+    assert out[1, 1] == 0 and out.dtype == np.float64
+    np.testing.assert_array_equal(mvt.ilaplace(np.ones((1, 1))), [[4.0]])
+    with pytest.raises(ValueError, match="ilaplace: argument 'im'"):
+        mvt.ilaplace(np.ones((2, 2, 2, 2)))
+
+
+# ---------------------------------------------------------------- isobel
+def test_isobel_signs_and_values():
+    ramp = np.tile(np.arange(6.0), (6, 1))           # increases to the right by 1/pixel
+    ih, iv = mvt.isobel(ramp, gradients=True)
+    assert np.all(ih[1:-1, 1:-1] == 8) and np.all(iv[1:-1, 1:-1] == 0)
+    ih, iv = mvt.isobel(ramp.T.copy(), gradients=True)  # increases downward
+    assert np.all(iv[1:-1, 1:-1] == 8) and np.all(ih[1:-1, 1:-1] == 0)
+    g = mvt.isobel(ramp, gradients=True)
+    assert isinstance(g, mvt.filters.SobelGradients) and g.ih is g[0] and g.iv is g[1]
+
+
+def test_isobel_is_correlation_with_manual_kernel(camera):
+    from scipy.signal import correlate2d
+
+    im = camera[100:140, 200:260]
+    ih, iv = mvt.isobel(im, gradients=True)
+    np.testing.assert_allclose(ih, correlate2d(im.astype(float), SOBEL_X, "same"), atol=1e-9)
+    np.testing.assert_allclose(iv, correlate2d(im.astype(float), SOBEL_X.T, "same"), atol=1e-9)
+    np.testing.assert_allclose(mvt.isobel(im), np.hypot(ih, iv), atol=1e-9)
+
+
+def test_isobel_user_kernel():
+    rng = np.random.default_rng(3)
+    im = rng.random((12, 15))
+    k = mvt.kdgauss(1)
+    ih, iv = mvt.isobel(im, k, gradients=True)
+    np.testing.assert_allclose(ih, same(im, k), atol=1e-12)
+    np.testing.assert_allclose(iv, same(im, k.T), atol=1e-12)
+    # the default kernel passed explicitly gives the default result (conv2 flips it)
+    sh = -SOBEL_X
+    np.testing.assert_allclose(mvt.isobel(im, sh), mvt.isobel(im), atol=1e-12)
+    # kdgauss is positive for intensity increasing to the right, as the default
+    ramp = np.tile(np.arange(9.0), (9, 1))
+    assert mvt.isobel(ramp, k, gradients=True).ih[4, 4] > 0
+
+
+def test_isobel_errors():
+    with pytest.raises(ValueError, match="isobel: argument 'im' must be a 2-D image"):
+        mvt.isobel(np.ones((4, 4, 3)))
+    with pytest.raises(ValueError, match="isobel: argument 'Dx'"):
+        mvt.isobel(np.ones((4, 4)), np.ones(3))
+    with pytest.raises(TypeError, match="isobel: argument 'Dx'"):
+        mvt.isobel(np.ones((4, 4)), "sobel")
+    with pytest.raises(TypeError, match="isobel: argument 'gradients'"):
+        mvt.isobel(np.ones((4, 4)), gradients="yes")
+    with pytest.raises(TypeError):
+        mvt.isobel(np.ones((4, 4)), None, True)     # the keyword is keyword-only
+
+
+# ---------------------------------------------------------------- ipyramid, ishrink
+def test_ipyramid_manual_example_to_1x1(camera):
+    p = mvt.ipyramid(camera)
+    assert [q.shape for q in p] == [(512 >> i, 512 >> i) for i in range(10)]
+    assert all(q.dtype == np.float64 for q in p)
+    np.testing.assert_array_equal(p[0], camera)
+    # the manual's loop: the first 5 levels placed side by side fill 992 columns
+    p5 = mvt.ipyramid(camera, 5)
+    assert sum(q.shape[1] for q in p5[:5]) == 992
+
+
+def test_ipyramid_levels_are_smooth_then_decimate():
+    rng = np.random.default_rng(4)
+    im = rng.random((13, 10))
+    p = mvt.ipyramid(im, 1.5, 3)
+    assert len(p) == 4
+    for a, b in zip(p, p[1:]):
+        np.testing.assert_allclose(b, same(a, mvt.kgauss(1.5))[::2, ::2], atol=1e-12)
+    assert [q.shape for q in p] == [(13, 10), (7, 5), (4, 3), (2, 2)]
+    assert mvt.ipyramid(im, 1, 0)[0] is not im and len(mvt.ipyramid(im, 1, 0)) == 1
+    assert mvt.ipyramid(np.ones((5, 1)))[-1].shape == (1, 1)
+
+
+def test_ishrink_manual_example(camera):
+    s = mvt.ishrink(camera, 2, 4)
+    assert s.shape == (128, 128)
+    np.testing.assert_allclose(s, same(camera, mvt.kgauss(2))[::4, ::4], atol=1e-9)
+    # the manual's defaults: sigma 2, N 2
+    np.testing.assert_allclose(mvt.ishrink(camera), same(camera, mvt.kgauss(2))[::2, ::2],
+                               atol=1e-9)
+
+
+def test_ishrink_colour_and_errors():
+    rgb = np.random.default_rng(5).integers(0, 256, (10, 11, 3)).astype(np.uint8)
+    s = mvt.ishrink(rgb, 1, 3)
+    assert s.shape == (4, 4, 3)
+    np.testing.assert_allclose(s[..., 1], same(rgb[..., 1], mvt.kgauss(1))[::3, ::3], atol=1e-9)
+    with pytest.raises(ValueError, match="ishrink: argument 'N' must be >= 1"):
+        mvt.ishrink(rgb, 1, 0)
+    with pytest.raises(ValueError, match="ishrink: argument 'N' must be an integer"):
+        mvt.ishrink(rgb, 1, 2.5)
+    with pytest.raises(ValueError, match="ipyramid: argument 'N' must be >= 0"):
+        mvt.ipyramid(rgb, 1, -1)
+    with pytest.raises(ValueError, match="ipyramid: argument 'sigma'"):
+        mvt.ipyramid(rgb, -1)
