@@ -187,7 +187,7 @@ def test_ipyramid_levels_are_smooth_then_decimate():
     im = rng.random((13, 10))
     p = mvt.ipyramid(im, 1.5, 3)
     assert len(p) == 4
-    for a, b in zip(p, p[1:]):
+    for a, b in zip(p[:-1], p[1:], strict=True):
         np.testing.assert_allclose(b, same(a, mvt.kgauss(1.5))[::2, ::2], atol=1e-12)
     assert [q.shape for q in p] == [(13, 10), (7, 5), (4, 3), (2, 2)]
     assert mvt.ipyramid(im, 1, 0)[0] is not im and len(mvt.ipyramid(im, 1, 0)) == 1

@@ -207,7 +207,8 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
     The default horizontal kernel is the manual's ``[[-1, 0, 1], [-2, 0, 2], [-1, 0, 1]]``
     *correlated* with the image (Release 2 stored it flipped and convolved it, which is the same):
 
-    ``ih(y, x) = [I(y-1, x+1) + 2 I(y, x+1) + I(y+1, x+1)] - [I(y-1, x-1) + 2 I(y, x-1) + I(y+1, x-1)]``
+    ``ih(y, x) = [I(y-1, x+1) + 2 I(y, x+1) + I(y+1, x+1)]
+    - [I(y-1, x-1) + 2 I(y, x-1) + I(y+1, x-1)]``
 
     so a ramp rising by 1 grey level per pixel to the right gives ``ih = 8`` (the Sobel kernel is
     not normalised, as in the manual, OpenCV and SciPy). Outside the image is zero (MATLAB
