@@ -7,8 +7,14 @@ fs = import('fs')
 # The compiled kernels are optional: without a C++ compiler or pythran, the plain Python
 # copies of the same sources are installed and used (mvt.BACKEND == 'python').
 have_cpp = add_languages('cpp', native: false, required: get_option('pythran'))
-pythran = find_program('pythran', native: true, required: get_option('pythran').enabled() and have_cpp)
-use_pythran = have_cpp and pythran.found()
+# pythran is run through the build's own Python, not looked up on PATH: the editable rebuild
+# hook may reconfigure from a shell whose PATH lacks the virtual environment.
+have_pythran = run_command(py, ['-c', 'import pythran'], check: false).returncode() == 0
+if get_option('pythran').enabled() and not have_pythran
+  error('-Dpythran=enabled, but ' + py.full_path() + ' cannot import pythran')
+endif
+use_pythran = have_cpp and have_pythran and not get_option('pythran').disabled()
+pythran = [py, '-m', 'pythran.run']
 if use_pythran
   incdir_numpy = run_command(py, ['-c', 'import numpy; print(numpy.get_include())'],
                              check: true).stdout().strip()

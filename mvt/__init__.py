@@ -43,6 +43,7 @@ for _pkg, _names in {
 del _pkg, _names, _name
 
 _SUBPACKAGES = sorted(set(_SUBPACKAGE_OF.values()) | {"widgets"})
+_PRIVATE_MODULES = {"_data", "_kernels", "_records", "_util"}
 
 __all__ = sorted(_SUBPACKAGE_OF) + ["BACKEND"]
 
@@ -52,7 +53,7 @@ def __getattr__(name: str) -> Any:
         from ._kernels import BACKEND
 
         return BACKEND
-    if name in _SUBPACKAGES:
+    if name in _SUBPACKAGES or name in _PRIVATE_MODULES:
         return importlib.import_module(f"{__name__}.{name}")
     try:
         pkg = _SUBPACKAGE_OF[name]

@@ -37,7 +37,7 @@ def _backends() -> list[str]:
     return names
 
 
-@pytest.fixture(params=_backends())
+@pytest.fixture(params=_backends(), scope="session")  # a name, safe to share with @given
 def backend(request) -> str:
     """The name of a kernel backend: every test that takes it runs on each one."""
     return request.param

@@ -33,7 +33,8 @@ def parse_ascii(buf, start, count, maxval):
             first = pos
             v = 0
             while pos < nbuf and 48 <= buf[pos] <= 57:
-                v = v * 10 + (buf[pos] - 48)
+                # int(): in plain Python buf[pos] is a NumPy uint8, whose arithmetic wraps
+                v = v * 10 + (int(buf[pos]) - 48)
                 pos += 1
                 if v > maxval:
                     break

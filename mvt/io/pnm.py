@@ -81,9 +81,12 @@ def _parse_header(data: bytes, fname: str) -> _Header:
         start = pos
         while pos < n and data[pos] in _DIGITS:
             pos += 1
-        if pos == start or (pos < n and data[pos] not in _WHITESPACE and data[pos] != 35):
+        if pos == start:
             text = data[start:start + 12].split()[0] if data[start:start + 12].split() else b""
             raise FormatError(fname, start, f"the {field} must be a positive integer, got {text!r}")
+        if pos < n and data[pos] not in _WHITESPACE and data[pos] != 35:
+            raise FormatError(fname, pos, f"unexpected byte {data[pos:pos + 1]!r} after the "
+                                          f"{field} {data[start:pos].decode()}")
         if pos - start > 10:
             raise FormatError(fname, start, f"the {field} has {pos - start} digits: too large")
         value = int(data[start:pos])

@@ -1,0 +1,128 @@
+"""The shared pieces: argument checks (mvt._util), record collections (mvt._records),
+atomic writes and FormatError (mvt.io._format), data files (mvt._data)."""
+
+from __future__ import annotations
+
+import os
+import pickle
+
+import numpy as np
+import pytest
+
+import mvt
+from mvt._data import data_path
+from mvt._records import RecordArray
+from mvt._util import (check_choice, check_image, check_int, check_points, check_real,
+                       round_half_away)
+from mvt.io import FormatError, atomic_write
+
+
+def test_check_image_accepts_every_real_dtype():
+    for dt in (bool, np.uint8, np.uint16, np.int32, np.int64, np.float32, np.float64):
+        assert check_image(np.zeros((2, 3), dt), "f").dtype == dt
+
+
+@pytest.mark.parametrize("im, exc, words", [
+    (None, TypeError, "f: argument 'im' must be an image array, got None"),
+    ("x.png", TypeError, "got 'x.png'"),
+    (np.zeros((2, 2), complex), TypeError, "real numeric"),
+    (np.zeros(4), ValueError, "must be a 2-D or 3-D image, got an array of shape \\(4,\\)"),
+    (np.zeros((0, 3)), ValueError, "at least 1x1"),
+])
+def test_check_image_errors(im, exc, words):
+    with pytest.raises(exc, match=words):
+        check_image(im, "f")
+
+
+def test_check_image_planes():
+    with pytest.raises(ValueError, match="3 planes"):
+        check_image(np.zeros((2, 2, 4)), "f", planes=3)
+
+
+def test_scalar_checks():
+    assert check_int(5.0, "f", "n") == 5 and isinstance(check_int(np.int16(3), "f", "n"), int)
+    with pytest.raises(ValueError, match="f: argument 'n' must be >= 2, got 1"):
+        check_int(1, "f", "n", min=2)
+    with pytest.raises(TypeError):
+        check_int(True, "f", "n")
+    assert check_real(np.float32(2.5), "f", "x") == 2.5
+    with pytest.raises(ValueError, match="finite"):
+        check_real(float("inf"), "f", "x")
+    assert check_choice("BORDER", ("border", "wrap"), "f", "edge") == "border"
+    with pytest.raises(ValueError, match="'border', 'wrap'"):
+        check_choice("zero", ("border", "wrap"), "f", "edge")
+
+
+def test_check_points():
+    assert check_points([1, 2], "f", "p").shape == (1, 2)
+    with pytest.raises(ValueError, match="NaN"):
+        check_points([[1, np.nan]], "f", "p")
+    with pytest.raises(ValueError, match="at least 4 points"):
+        check_points(np.zeros((3, 2)), "f", "p", min_rows=4)
+
+
+def test_round_half_away_matches_matlab():
+    np.testing.assert_array_equal(round_half_away([-2.5, -1.5, -0.5, 0.5, 1.5, 2.5, 0.4]),
+                                  [-3, -2, -1, 1, 2, 3, 0])
+
+
+def test_record_array():
+    r = RecordArray({"area": [3, 4, 5], "x": [1.0, 2.0, 3.0], "grad": np.eye(3)},
+                    record_name="Blob")
+    assert len(r) == 3 and r[1].area == 4 and isinstance(r[1].area, int)
+    np.testing.assert_array_equal(r.x, [1, 2, 3])
+    np.testing.assert_array_equal(r[2].grad, [0, 0, 1])
+    assert r[-1].x == 3.0
+    sub = r[r.area > 3]
+    assert isinstance(sub, RecordArray) and len(sub) == 2 and sub[0].area == 4
+    assert [b.area for b in r] == [3, 4, 5]
+    assert "Blob" in repr(r[0]) and "<table>" in r._repr_html_() and "area" in repr(r)
+    with pytest.raises(AttributeError, match="no field 'perimeter'"):
+        r.perimeter
+    with pytest.raises(IndexError):
+        r[3]
+    with pytest.raises(ValueError, match="different lengths"):
+        RecordArray({"a": [1, 2], "b": [1]})
+    with pytest.raises(ValueError):
+        r.x[0] = 7      # read-only results
+    with pytest.raises(AttributeError):
+        r.x = [0, 0, 0]
+
+
+def test_format_error_names_file_and_offset():
+    e = FormatError("a.pgm", 17, "bad")
+    assert isinstance(e, ValueError) and str(e) == "a.pgm at byte offset 17: bad"
+    e2 = pickle.loads(pickle.dumps(e))
+    assert (e2.filename, e2.offset, e2.reason) == ("a.pgm", 17, "bad")
+
+
+def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
+    target = tmp_path / "f.bin"
+    target.write_bytes(b"old")
+    with pytest.raises(RuntimeError):
+        with atomic_write(target) as f:
+            f.write(b"new, half written")
+            raise RuntimeError("disk full")
+    assert target.read_bytes() == b"old"
+    assert os.listdir(tmp_path) == ["f.bin"]
+    with atomic_write(target) as f:
+        f.write(b"new")
+    assert target.read_bytes() == b"new"
+    assert os.listdir(tmp_path) == ["f.bin"]
+
+
+def test_atomic_write_new_file_gets_normal_permissions(tmp_path):
+    with atomic_write(tmp_path / "g.bin") as f:
+        f.write(b"x")
+    assert (tmp_path / "g.bin").stat().st_mode & 0o044  # readable by others, not 0600
+
+
+def test_data_files():
+    assert data_path("camera.pgm").is_file()
+    with pytest.raises(FileNotFoundError, match="no data file"):
+        data_path("lena.pgm")
+
+
+def test_unknown_top_level_name():
+    with pytest.raises(AttributeError, match="no attribute 'nosuch'"):
+        mvt.nosuch
