@@ -12,8 +12,14 @@ import pytest
 import mvt
 from mvt._data import data_path
 from mvt._records import RecordArray
-from mvt._util import (check_choice, check_image, check_int, check_points, check_real,
-                       round_half_away)
+from mvt._util import (
+    check_choice,
+    check_image,
+    check_int,
+    check_points,
+    check_real,
+    round_half_away,
+)
 from mvt.io import FormatError, atomic_write
 
 
@@ -78,7 +84,7 @@ def test_record_array():
     assert [b.area for b in r] == [3, 4, 5]
     assert "Blob" in repr(r[0]) and "<table>" in r._repr_html_() and "area" in repr(r)
     with pytest.raises(AttributeError, match="no field 'perimeter'"):
-        r.perimeter
+        _ = r.perimeter
     with pytest.raises(IndexError):
         r[3]
     with pytest.raises(ValueError, match="different lengths"):
@@ -125,4 +131,4 @@ def test_data_files():
 
 def test_unknown_top_level_name():
     with pytest.raises(AttributeError, match="no attribute 'nosuch'"):
-        mvt.nosuch
+        _ = mvt.nosuch

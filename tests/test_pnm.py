@@ -114,7 +114,8 @@ def test_savepnm_argument_types(tmp_path):
 
 # -- reading the format's variants -----------------------------------------------------------
 def test_plain_pgm_with_comments_everywhere(tmp_path):
-    data = b"P2\n# first\n3 # width then\n# more\n 2\n# maxval next\n15\n0 1 2\n# in raster\n13 14 15\n"
+    data = (b"P2\n# first\n3 # width then\n# more\n 2\n# maxval next\n15\n"
+            b"0 1 2\n# in raster\n13 14 15\n")
     im = mvt.loadpgm(write(tmp_path / "p.pgm", data))
     assert im.dtype == np.uint8
     np.testing.assert_array_equal(im, [[0, 1, 2], [13, 14, 15]])
