@@ -1,1 +1,2 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/colour')
+py.install_sources(['__init__.py', '_tables.py', 'planck.py', 'cie.py', 'rgb.py', 'spectra.py'],
+                   subdir: 'mvt/colour')
