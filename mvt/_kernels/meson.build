@@ -4,6 +4,7 @@
 # not compile breaks the editable build, and so every `import mvt`.
 kernels = [
   '_pnm',
+  '_canny',
 ]
 
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')

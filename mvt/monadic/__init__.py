@@ -1,3 +1,5 @@
-"""Monadic operations: gamma, greyscale, histogram normalisation, stretching."""
+"""Monadic operations (manual: monadic operations): igamma, imono, inormhist, istretch."""
 
-__all__: list[str] = []
+from .ops import igamma, imono, inormhist, istretch
+
+__all__ = ["igamma", "imono", "inormhist", "istretch"]

@@ -1,1 +1,1 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/monadic')
+py.install_sources(['__init__.py', 'ops.py'], subdir: 'mvt/monadic')

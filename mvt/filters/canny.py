@@ -1,0 +1,168 @@
+"""The Canny edge detector: icanny.
+
+References
+----------
+Machine Vision Toolbox Release 2 manual, ``icanny``.
+J. Canny, "A computational approach to edge detection", IEEE Trans. PAMI 8(6), 1986,
+pp. 679-698, doi:10.1109/TPAMI.1986.4767851.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy import ndimage
+
+from .._util import check_image, check_real
+
+__all__ = ["icanny"]
+
+# Release 2 kept the Gaussian samples above 0.5 % of the peak: |x| <= sqrt(2 ln 200) sigma
+_CUTOFF = math.sqrt(2 * math.log(200.0))
+
+_EIGHT = np.ones((3, 3), dtype=bool)
+
+
+def _dgauss1d(sigma: float) -> tuple[np.ndarray, np.ndarray]:
+    """1-D Gaussian ``g`` (unit sum) and its derivative ``dg`` on ``x = -w..w``.
+
+    ``w = floor(sqrt(2 ln 200) sigma)`` (at least 1): the samples above 0.5 % of the peak, as
+    Release 2's icanny. ``dg`` is the sampled ``-x g(x) / sigma**2``, scaled so that convolving
+    it with a ramp of slope 1 gives exactly 1: gradients are in grey levels per pixel.
+    """
+    w = max(1, math.floor(_CUTOFF * sigma))
+    x = np.arange(-w, w + 1, dtype=np.float64)
+    g = np.exp(-(x**2) / (2 * sigma**2))
+    g /= g.sum()
+    dg = -x * g
+    dg /= -np.sum(x * dg)
+    return g, dg
+
+
+def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+    """Derivative-of-Gaussian gradients ``(gx, gy)`` of a 2-D image, float64.
+
+    ``gx`` is positive where intensity increases to the right, ``gy`` where it increases
+    downward. Outside the image the border pixel is replicated, so the image edge itself is not
+    an edge. Arguments are not checked (internal helper of :func:`icanny`).
+    """
+    g, dg = _dgauss1d(sigma)
+    src = im.astype(np.float64) if im.dtype.kind == "b" else im
+    opts = {"mode": "nearest"}
+    gx = ndimage.convolve1d(src, g, axis=0, output=np.float64, **opts)
+    ndimage.convolve1d(gx, dg, axis=1, output=gx, **opts)
+    gy = ndimage.convolve1d(src, dg, axis=0, output=np.float64, **opts)
+    ndimage.convolve1d(gy, g, axis=1, output=gy, **opts)
+    return gx, gy
+
+
+def _hysteresis(e: np.ndarray, th1: float, th0: float) -> np.ndarray:
+    """Pixels of ``e`` 8-connected through ``e > th0`` to a seed ``e >= th1`` (boolean)."""
+    seeds = e >= th1
+    candidates = (e > th0) | seeds
+    labels, n = ndimage.label(candidates, structure=_EIGHT)
+    keep = np.zeros(n + 1, dtype=bool)
+    keep[labels[seeds]] = True
+    keep[0] = False
+    return keep[labels]
+
+
+def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.ndarray:
+    """Canny edge detector.
+
+    Parameters
+    ----------
+    im : (H, W) array_like
+        Greyscale image of any real dtype (use :func:`mvt.imono` first for colour).
+    sigma : float, default 1
+        Standard deviation of the Gaussian smoothing, pixels, > 0.
+    th1 : float, default 0.5
+        Upper hysteresis threshold, as a fraction of the strongest edge, in [0, 1]. Edges start
+        at pixels whose normalised strength is ``>= th1``. ``th1 = 0`` skips hysteresis: every
+        non-maximum-suppressed edge pixel is returned.
+    th0 : float, default 0.1
+        Lower hysteresis threshold, a fraction of the strongest edge, in [0, th1]: an edge grows
+        through 8-connected pixels whose strength is ``> th0``.
+
+    Returns
+    -------
+    (H, W) ndarray of float64
+        The normalised edge strength (gradient magnitude divided by that of the strongest edge,
+        so in (0, 1]) at edge pixels, 0 elsewhere. The outermost rows and columns are 0. An image
+        without any gradient gives all zeros.
+
+    Raises
+    ------
+    TypeError
+        If an argument has the wrong type.
+    ValueError
+        If ``im`` is not 2-D, ``sigma`` is not > 0, a threshold is outside [0, 1], or
+        ``th0 > th1`` while ``th1 > 0``.
+
+    See Also
+    --------
+    isobel, zcross, skimage.feature.canny, cv2.Canny
+
+    Notes
+    -----
+    1. Gradients ``gx``, ``gy`` by separable derivative-of-Gaussian filters: a Gaussian of
+       ``sigma`` sampled at ``|x| <= floor(sqrt(2 ln 200) sigma)`` (the samples above 0.5 % of the
+       peak, Release 2's truncation) and its sampled derivative. The image border is replicated.
+    2. Non-maximum suppression along the gradient direction: a pixel is kept when its magnitude
+       ``sqrt(gx**2 + gy**2)`` is not smaller than the magnitude one pixel up the gradient and
+       larger than the one down it, both linearly interpolated between neighbours; this thins
+       edges to one pixel (compiled kernel ``mvt/_kernels/_canny.py``).
+    3. Normalisation by the largest kept magnitude, then hysteresis with 8-connectivity.
+
+    This is the detector the manual describes (Canny 1986) with the manual's parameters.
+    Release 2's code suppressed non-maxima per axis (a pixel was kept when it was a maximum along
+    the row *or* along the column, whatever the gradient direction), which leaves thick and
+    doubled diagonal edges, and zeroed an asymmetric margin of 2 and 3 pixels; see
+    docs/differences-from-r2.md.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``icanny``. J. Canny, "A computational approach to
+    edge detection", IEEE Trans. PAMI 8(6), 1986, pp. 679-698.
+
+    Examples
+    --------
+    A bright square on a dark background: its outline, one pixel wide.
+
+    >>> import numpy as np
+    >>> im = np.zeros((12, 12)); im[3:9, 3:9] = 1
+    >>> e = icanny(im)
+    >>> float(e.max()), int((e > 0).sum()), bool((e[5, :] > 0).sum() == 2)
+    (1.0, 20, True)
+    >>> icanny(np.ones((5, 5))).any()      # no gradient, no edges
+    np.False_
+    """
+    im = check_image(im, "icanny", ndim=(2,))
+    sigma = check_real(sigma, "icanny", "sigma", positive=True)
+    th1 = check_real(th1, "icanny", "th1", nonnegative=True)
+    th0 = check_real(th0, "icanny", "th0", nonnegative=True)
+    if th1 > 1:
+        raise ValueError(f"icanny: argument 'th1' must be in [0, 1], got {th1!r}")
+    if th0 > 1:
+        raise ValueError(f"icanny: argument 'th0' must be in [0, 1], got {th0!r}")
+    if th1 > 0 and th0 > th1:
+        raise ValueError(f"icanny: argument 'th0' ({th0!r}) must not exceed 'th1' ({th1!r})")
+    if im.dtype.kind == "f" and not np.all(np.isfinite(im)):
+        raise ValueError("icanny: argument 'im' contains NaN or infinite values")
+
+    from .._kernels import load
+
+    gx, gy = _gradients(im, sigma)
+    mag = np.hypot(gx, gy)
+    e = load("_canny").nms(np.ascontiguousarray(gx), np.ascontiguousarray(gy),
+                           np.ascontiguousarray(mag))
+    emax = e.max()
+    if emax <= 0:
+        return np.zeros(im.shape)
+    e /= emax
+    if th1 == 0:
+        return e
+    e[~_hysteresis(e, th1, th0)] = 0.0
+    return e

@@ -1,0 +1,283 @@
+"""Monadic (pixel-wise) operations: igamma, imono, inormhist, istretch.
+
+Each output pixel depends only on the input pixel's value (and, for inormhist and istretch, on
+statistics of the whole image). Computed images are float64 (CONVENTIONS 3).
+
+References
+----------
+Machine Vision Toolbox Release 2 manual: igamma, imono, inormhist, istretch.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._util import check_choice, check_image, check_real
+
+__all__ = ["igamma", "imono", "inormhist", "istretch"]
+
+
+def _default_maxval(dtype: np.dtype) -> float:
+    if dtype.kind in "iu":
+        return float(np.iinfo(dtype).max)
+    return 1.0  # float and bool
+
+
+def igamma(im: Any, gamma: float, maxval: float | None = None) -> np.ndarray:
+    """Gamma correction: ``maxval * (im / maxval) ** gamma`` on every plane.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        Image with values in ``0..maxval``, any real dtype.
+    gamma : float
+        The exponent, > 0. ``gamma < 1`` brightens the mid-tones, ``gamma > 1`` darkens them;
+        0 and ``maxval`` are fixed points.
+    maxval : float, optional
+        The value of white, > 0. Default by dtype: 1 for float and bool images, 255 for uint8,
+        65535 for uint16 (in general the largest value of an integer dtype).
+
+    Returns
+    -------
+    ndarray of float64, same shape as ``im``
+        In ``0..maxval`` when the input is.
+
+    Raises
+    ------
+    TypeError
+        If an argument has the wrong type.
+    ValueError
+        If ``gamma`` or ``maxval`` is not > 0, or the image has negative values (a negative
+        number has no real non-integer power).
+
+    Notes
+    -----
+    The manual says ``maxval`` defaults to 1. Release 2's code used 256 (not 255) when the image
+    had values above 1, and failed otherwise. mvt takes the default from the dtype, so that
+    white stays white: uint8 255 maps to 255 (docs/differences-from-r2.md). Pass ``maxval=256``
+    for Release 2's result on a 0..255 image. NaN stays NaN.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``igamma``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> igamma(np.array([[0, 64, 255]], np.uint8), 0.5).round(3)
+    array([[  0.  , 127.75, 255.  ]])
+    >>> igamma(np.array([0.25, 1.0]).reshape(1, 2), 2)
+    array([[0.0625, 1.    ]])
+    """
+    im = check_image(im, "igamma")
+    gamma = check_real(gamma, "igamma", "gamma", positive=True)
+    if maxval is None:
+        maxval = _default_maxval(im.dtype)
+    maxval = check_real(maxval, "igamma", "maxval", positive=True)
+    x = np.asarray(im, dtype=np.float64)
+    if np.any(x < 0):
+        raise ValueError(f"igamma: argument 'im' must be non-negative, got a minimum of "
+                         f"{np.nanmin(x)!r}")
+    return (x / maxval) ** gamma * maxval
+
+
+# Luma weights of the three methods (R, G, B)
+_WEIGHTS = {
+    "rec601": (0.299, 0.587, 0.114),      # ITU-R BT.601: MATLAB rgb2gray, OpenCV, MVT 2009+
+    "rec709": (0.2125, 0.7154, 0.0721),   # ITU-R BT.709 as scikit-image's rgb2gray
+}
+
+
+def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
+    """Convert a colour image to greyscale.
+
+    Parameters
+    ----------
+    rgb : (H, W, 3) array_like
+        RGB image of any real dtype.
+    method : {"rec601", "rec709", "value"}, default "rec601"
+        ``"rec601"``: the luma ``0.299 R + 0.587 G + 0.114 B`` (ITU-R BT.601), as MATLAB's
+        ``rgb2gray``, OpenCV's ``cvtColor(..., COLOR_RGB2GRAY)`` and later releases of the
+        toolbox. ``"rec709"``: ``0.2125 R + 0.7154 G + 0.0721 B``, as scikit-image's
+        ``rgb2gray``. ``"value"``: ``max(R, G, B)``, the V of HSV, which is what Release 2's
+        code meant to return.
+
+    Returns
+    -------
+    (H, W) ndarray
+        float64 for the weighted methods, on the input's scale (uint8 gives 0..255); the input
+        dtype for ``"value"``, which only selects existing values.
+
+    Raises
+    ------
+    TypeError
+        If ``rgb`` is not a real numeric array or ``method`` is not a string.
+    ValueError
+        If ``rgb`` is not ``(H, W, 3)`` or ``method`` is unknown.
+
+    Notes
+    -----
+    The manual only says "returns the greyscale information" and refers to ``rgb2hsv``.
+    Release 2's file was syntactically broken and returned nothing; its intent was HSV's V,
+    ``max(R, G, B)``, which makes pure blue as bright as white. mvt's default is the Rec. 601 luma
+    because it is a brightness that follows the eye's sensitivity, is what the same author's
+    later releases and MATLAB's ``rgb2gray`` use, and equals OpenCV's conversion
+    (docs/differences-from-r2.md).
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``imono``. ITU-R Recommendation BT.601.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> px = np.array([[[255, 0, 0], [0, 0, 255]]], np.uint8)     # red, blue
+    >>> imono(px)
+    array([[76.245, 29.07 ]])
+    >>> imono(px, method="value")
+    array([[255, 255]], dtype=uint8)
+    """
+    rgb = check_image(rgb, "imono", "rgb", ndim=(3,), planes=3)
+    method = check_choice(method, ("rec601", "rec709", "value"), "imono", "method")
+    if method == "value":
+        return rgb.max(axis=2)
+    wr, wg, wb = _WEIGHTS[method]
+    x = rgb.astype(np.float64) if rgb.dtype.kind == "b" else rgb
+    out = np.multiply(x[..., 0], wr, dtype=np.float64)
+    out += np.multiply(x[..., 1], wg, dtype=np.float64)
+    out += np.multiply(x[..., 2], wb, dtype=np.float64)
+    return out
+
+
+def inormhist(im: Any) -> np.ndarray:
+    """Histogram normalisation (equalisation): grey levels spread over 0..255.
+
+    Parameters
+    ----------
+    im : (H, W) array_like
+        Greyscale image of any real dtype and range (uint8, uint16, float 0..1, float
+        0..255, ...).
+
+    Returns
+    -------
+    (H, W) ndarray of float64
+        ``255 * (cdf(v) - cdf_min) / (N - cdf_min)`` at each pixel of value ``v``, where
+        ``cdf(v)`` is the number of pixels ``<= v``, ``cdf_min`` that of the darkest value and ``N``
+        the number of pixels: the darkest level becomes 0, the brightest 255, and the levels in
+        between are spaced by their share of the pixels. NaN pixels stay NaN and are not counted.
+        An image with a single value (no contrast to spread) gives zeros.
+
+    Raises
+    ------
+    TypeError
+        If ``im`` is not a real numeric array.
+    ValueError
+        If ``im`` is not 2-D (equalising the planes of a colour image separately changes its
+        colours; equalise ``imono(rgb)`` or one plane instead) or contains infinite values.
+
+    Notes
+    -----
+    This is the standard equalisation (Gonzalez and Woods; OpenCV's ``equalizeHist`` is the same
+    mapping rounded to uint8). The histogram has one bin per distinct value, so integer images
+    of any depth and float images of any range are equalised without truncation. Release 2
+    truncated values to 256 integer bins 0..255 (float images in 0..1 all fell in bin 0, values
+    outside 0..255 became NaN) and mapped the darkest level to ``255 * count / N`` instead of 0;
+    see docs/differences-from-r2.md.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``inormhist``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> inormhist(np.array([[10, 10, 20, 200]], np.uint8))
+    array([[  0. ,   0. , 127.5, 255. ]])
+    """
+    im = check_image(im, "inormhist", ndim=(2,))
+    if im.dtype.kind in "ub" and im.dtype.itemsize <= 2:
+        # integer levels 0..max: a direct histogram, then a look-up table
+        levels = im.astype(np.intp) if im.dtype.kind == "b" else im
+        counts = np.bincount(levels.ravel(), minlength=1)
+        cdf = np.cumsum(counts)
+        cdf_min = cdf[counts > 0][0]
+        denom = cdf[-1] - cdf_min
+        if denom == 0:
+            return np.zeros(im.shape)
+        lut = (cdf - cdf_min) * (255.0 / denom)
+        return lut[levels]
+    x = np.asarray(im, dtype=np.float64)
+    if np.any(np.isinf(x)):
+        raise ValueError("inormhist: argument 'im' contains infinite values")
+    ok = ~np.isnan(x)
+    out = np.full(im.shape, np.nan)
+    values, inverse, counts = np.unique(x[ok], return_inverse=True, return_counts=True)
+    if values.size == 0:
+        return out
+    cdf = np.cumsum(counts)
+    denom = cdf[-1] - cdf[0]
+    if denom == 0:
+        out[ok] = 0.0
+        return out
+    out[ok] = ((cdf - cdf[0]) * (255.0 / denom))[inverse]
+    return out
+
+
+def istretch(im: Any, newmax: float = 1) -> np.ndarray:
+    """Linear normalisation to the range 0..newmax.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        Image of any real dtype.
+    newmax : float, default 1
+        The value the image maximum is mapped to (the minimum goes to 0). May be negative or 0.
+
+    Returns
+    -------
+    ndarray of float64, same shape as ``im``
+        ``(im - min) / (max - min) * newmax`` with ``min`` and ``max`` over all planes jointly
+        (so colours keep their balance). A constant image gives zeros. NaN pixels stay NaN and
+        are ignored by ``min`` and ``max``.
+
+    Raises
+    ------
+    TypeError
+        If an argument has the wrong type.
+    ValueError
+        If the image contains infinite values or ``newmax`` is not finite.
+
+    Notes
+    -----
+    Release 2 returned ``0/0 = NaN`` everywhere for a constant image; mvt returns zeros
+    (docs/differences-from-r2.md).
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``istretch``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> istretch(np.array([[10, 20, 30]], np.uint8))
+    array([[0. , 0.5, 1. ]])
+    >>> istretch(np.array([[10, 20, 30]], np.uint8), 255)
+    array([[  0. , 127.5, 255. ]])
+    >>> istretch(np.full((1, 2), 7))
+    array([[0., 0.]])
+    """
+    im = check_image(im, "istretch")
+    newmax = check_real(newmax, "istretch", "newmax")
+    x = np.asarray(im, dtype=np.float64)
+    if np.any(np.isinf(x)):
+        raise ValueError("istretch: argument 'im' contains infinite values")
+    if np.all(np.isnan(x)):
+        return x.copy()
+    lo, hi = np.nanmin(x), np.nanmax(x)
+    if hi == lo:
+        out = np.zeros_like(x)
+        out[np.isnan(x)] = np.nan
+        return out
+    return (x - lo) * (newmax / (hi - lo))

@@ -1,0 +1,223 @@
+"""Edge detection: icanny (gradient-direction NMS + hysteresis) and zcross."""
+
+import doctest
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+import mvt
+import mvt._data
+from mvt._kernels import load
+from mvt.filters import canny, crossings
+
+
+@pytest.fixture(scope="module")
+def camera():
+    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+
+
+def test_doctests():
+    for module in (canny, crossings):
+        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.attempted > 0 and result.failed == 0, module.__name__
+
+
+# ---------------------------------------------------------------- icanny
+def disc(n=41, r=12.3):
+    y, x = np.mgrid[:n, :n]
+    return (np.hypot(x - n // 2, y - n // 2) <= r).astype(np.uint8) * 200
+
+
+def test_icanny_square_outline():
+    im = np.zeros((20, 20))
+    im[5:15, 5:15] = 1.0
+    e = mvt.icanny(im)
+    edge = e > 0
+    # one-pixel-wide outline: one edge pixel per row (per column) on each side
+    for r in range(7, 13):
+        assert edge[r].sum() == 2
+        assert edge[:, r].sum() == 2
+    # on the step between columns 4 and 5 the larger of the two equal magnitudes is kept
+    cols = np.flatnonzero(edge[10])
+    assert cols[0] in (4, 5) and cols[1] in (14, 15)
+    assert e.max() == 1.0 and e.min() == 0.0 and e.dtype == np.float64
+
+
+def test_icanny_disc_is_thin_and_closed():
+    e = mvt.icanny(disc())
+    edge = e > 0
+    y, x = np.nonzero(edge)
+    d = np.hypot(x - 20, y - 20)
+    assert np.all(np.abs(d - 12.3) < 1.5)         # every edge pixel lies on the circle
+    # closed: all 8 compass directions from the centre hit the outline
+    for dy, dx in [(0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1)]:
+        ray = [edge[20 + k * dy, 20 + k * dx] for k in range(8, 15)]
+        assert any(ray), (dy, dx)
+    # thin: no 2x2 block of edge pixels
+    blocks = edge[:-1, :-1] & edge[1:, :-1] & edge[:-1, 1:] & edge[1:, 1:]
+    assert not blocks.any()
+
+
+def test_icanny_output_is_normalised_strength_at_edge_pixels(camera):
+    im = camera[100:228, 150:278]
+    e0 = mvt.icanny(im, 1.5, 0)                   # th1 = 0: no hysteresis
+    e = mvt.icanny(im, 1.5, 0.4, 0.1)
+    assert e0.max() == 1.0
+    kept = e > 0
+    # hysteresis only removes pixels; the kept ones hold the un-thresholded strength
+    np.testing.assert_array_equal(e[kept], e0[kept])
+    assert np.all(e[kept] > 0.1) and kept.sum() < (e0 > 0).sum()
+    # every connected piece holds a seed >= th1
+    from scipy import ndimage
+
+    labels, n = ndimage.label(kept, structure=np.ones((3, 3)))
+    assert n > 0
+    assert np.all(ndimage.maximum(e, labels, np.arange(1, n + 1)) >= 0.4)
+    # and a pixel > th0 8-adjacent to an accepted one is accepted
+    grown = ndimage.binary_dilation(kept, structure=np.ones((3, 3))) & (e0 > 0.1)
+    np.testing.assert_array_equal(grown, kept)
+
+
+def test_icanny_thresholds_scale_free(camera):
+    im = camera[:96, :96]
+    np.testing.assert_allclose(mvt.icanny(im), mvt.icanny(3.5 * im.astype(float) + 7), atol=1e-12)
+
+
+def test_icanny_sigma_smooths(camera):
+    im = camera[200:328, 200:328]
+    assert (mvt.icanny(im, 3) > 0).sum() < (mvt.icanny(im, 1) > 0).sum()
+
+
+def test_icanny_direction_matters():
+    # A diagonal step: per-axis suppression (Release 2) keeps a doubled edge, this gives one
+    y, x = np.mgrid[:30, :30]
+    im = (x + y > 29).astype(float)
+    edge = mvt.icanny(im) > 0
+    for r in range(8, 22):
+        assert edge[r].sum() in (1, 2)
+        cols = np.flatnonzero(edge[r])
+        assert np.all(np.abs(cols + r - 29) <= 1)
+
+
+def test_icanny_border_not_an_edge():
+    im = np.full((15, 15), 200, np.uint8)
+    im[:, 7:] = 50                                 # one vertical edge, the border replicated
+    edge = mvt.icanny(im) > 0
+    assert np.all(edge[1:-1].sum(axis=1) == 1)
+    assert not edge[0].any() and not edge[-1].any() and not edge[:, 0].any()
+
+
+def test_icanny_flat_and_tiny():
+    assert not mvt.icanny(np.full((6, 6), 3, np.uint8)).any()
+    assert mvt.icanny(np.ones((1, 1))).shape == (1, 1)
+    assert mvt.icanny(np.eye(2, dtype=bool)).shape == (2, 2)
+
+
+def test_icanny_errors():
+    with pytest.raises(ValueError, match="icanny: argument 'im' must be a 2-D image"):
+        mvt.icanny(np.ones((5, 5, 3)))
+    with pytest.raises(ValueError, match="icanny: argument 'sigma' must be > 0"):
+        mvt.icanny(np.ones((5, 5)), 0)
+    with pytest.raises(ValueError, match="icanny: argument 'th1' must be in"):
+        mvt.icanny(np.ones((5, 5)), 1, 1.5)
+    with pytest.raises(ValueError, match="icanny: argument 'th0' must be >= 0"):
+        mvt.icanny(np.ones((5, 5)), 1, 0.5, -0.1)
+    with pytest.raises(ValueError, match="must not exceed 'th1'"):
+        mvt.icanny(np.ones((5, 5)), 1, 0.2, 0.3)
+    with pytest.raises(ValueError, match="NaN"):
+        mvt.icanny(np.full((5, 5), np.nan))
+    with pytest.raises(TypeError, match="icanny: argument 'th1'"):
+        mvt.icanny(np.ones((5, 5)), 1, "high")
+
+
+def test_nms_kernel_backends_agree(backend):
+    rng = np.random.default_rng(11)
+    im = rng.random((17, 23))
+    im[5:12, 4:15] += 2
+    gx, gy = canny._gradients(im, 1.0)
+    mag = np.hypot(gx, gy)
+    out = load("_canny", backend).nms(gx, gy, mag)
+    ref = load("_canny", "python").nms(gx, gy, mag)
+    np.testing.assert_array_equal(out, ref)
+    # the kernel keeps only values of mag, never touches the frame, never writes its inputs
+    kept = out > 0
+    np.testing.assert_array_equal(out[kept], mag[kept])
+    assert not out[0].any() and not out[-1].any() and not out[:, 0].any() and not out[:, -1].any()
+    np.testing.assert_array_equal(mag, np.hypot(gx, gy))
+
+
+def test_nms_kernel_hand_case(backend):
+    # a horizontal gradient ridge: mag peaks at column 2 in every row
+    mag = np.tile(np.array([0.0, 1, 3, 1, 0]), (4, 1))
+    gx, gy = np.ones_like(mag), np.zeros_like(mag)
+    out = load("_canny", backend).nms(gx, gy, mag)
+    expected = np.zeros_like(mag)
+    expected[1:3, 2] = 3
+    np.testing.assert_array_equal(out, expected)
+    # a plateau of two equal maxima keeps exactly one: the first, whose neighbour down the
+    # gradient (to the left here) is smaller; the second is not greater than the first
+    mag = np.tile(np.array([0.0, 1, 3, 3, 1, 0]), (3, 1))
+    out = load("_canny", backend).nms(np.ones_like(mag), np.zeros_like(mag), mag)
+    np.testing.assert_array_equal(np.flatnonzero(out[1]), [2])
+
+
+def test_gaussian_derivative_units():
+    ramp = np.tile(np.arange(20.0) * 2.5, (20, 1))
+    gx, gy = canny._gradients(ramp, 1.7)
+    np.testing.assert_allclose(gx[5:15, 5:15], 2.5, atol=1e-12)
+    np.testing.assert_allclose(gy, 0, atol=1e-12)
+
+
+# ---------------------------------------------------------------- zcross
+def test_zcross_rules():
+    im = np.array([[-1.0, 1, -1, -1],
+                   [2.0, -1, -1, 0],
+                   [-1.0, -1, 3, -2]])
+    expected = np.array([[True, False, False, True],     # (0,3): below is 0 >= 0
+                         [False, False, True, False],     # (1,1): -1 right and below
+                         [False, True, False, False]])    # (2,3): nothing outside the image
+    np.testing.assert_array_equal(mvt.zcross(im), expected)
+
+
+def test_zcross_of_log_marks_a_circle():
+    from mvt.filters._conv import conv2
+
+    im = disc(51, 15).astype(float)
+    zc = mvt.zcross(conv2(im, mvt.klog(2)))
+    y, x = np.nonzero(zc[5:-5, 5:-5])
+    d = np.hypot(x + 5 - 25, y + 5 - 25)
+    assert d.size > 40 and np.all(np.abs(d - 15) < 2)
+
+
+def test_zcross_manual_example(camera):
+    from mvt.filters._conv import conv2
+
+    log = conv2(camera, mvt.klog(1))
+    zc = mvt.zcross(log)
+    assert zc.shape == camera.shape and zc.dtype == bool
+    neg = log < 0
+    assert np.all(neg[zc])                       # marked on the negative side
+    assert 0.02 < zc.mean() < 0.5
+
+
+@given(arrays(np.float64, st.tuples(st.integers(1, 8), st.integers(1, 8)),
+              elements=st.floats(-10, 10) | st.just(np.nan)))
+def test_zcross_matches_definition(a):
+    h, w = a.shape
+    expected = np.zeros((h, w), bool)
+    for r in range(h):
+        for c in range(w):
+            if a[r, c] < 0:
+                expected[r, c] = (c + 1 < w and a[r, c + 1] >= 0) or (r + 1 < h and
+                                                                       a[r + 1, c] >= 0)
+    np.testing.assert_array_equal(mvt.zcross(a), expected)
+
+
+def test_zcross_errors():
+    with pytest.raises(ValueError, match="zcross: argument 'im' must be a 2-D image"):
+        mvt.zcross(np.ones((3, 3, 3)))
+    with pytest.raises(TypeError, match="zcross"):
+        mvt.zcross("image")

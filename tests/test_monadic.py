@@ -1,0 +1,175 @@
+"""Monadic operations: igamma, imono, inormhist, istretch."""
+
+import doctest
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+import mvt
+import mvt._data
+from mvt.monadic import ops
+
+
+@pytest.fixture(scope="module")
+def camera():
+    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+
+
+@pytest.fixture(scope="module")
+def astronaut():
+    return mvt.loadppm(mvt._data.data_path("astronaut.ppm"))
+
+
+def test_doctests():
+    result = doctest.testmod(ops, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0 and result.failed == 0
+
+
+# ---------------------------------------------------------------- igamma
+def test_igamma_default_maxval_by_dtype():
+    u8 = np.array([[0, 51, 255]], np.uint8)
+    np.testing.assert_allclose(mvt.igamma(u8, 2), [[0, 255 * 0.2**2, 255]])
+    u16 = np.array([[0, 65535]], np.uint16)
+    np.testing.assert_allclose(mvt.igamma(u16, 0.45), [[0, 65535]])
+    f = np.array([[0.0, 0.5, 1.0]])
+    np.testing.assert_allclose(mvt.igamma(f, 1 / 2.2), [[0, 0.5 ** (1 / 2.2), 1]])
+    np.testing.assert_array_equal(mvt.igamma(np.array([[True, False]]), 3), [[1.0, 0.0]])
+
+
+def test_igamma_explicit_maxval_and_planes():
+    rgb = np.arange(12, dtype=np.uint8).reshape(2, 2, 3) * 20
+    out = mvt.igamma(rgb, 1.5, 256)           # Release 2's default for 0..255 images
+    np.testing.assert_allclose(out, 256 * (rgb / 256.0) ** 1.5)
+    assert out.dtype == np.float64 and out.shape == rgb.shape
+
+
+@given(arrays(np.float64, (4, 5), elements=st.floats(0, 1)), st.floats(0.1, 5))
+def test_igamma_round_trip_and_monotone(a, gamma):
+    back = mvt.igamma(mvt.igamma(a, gamma), 1 / gamma)
+    np.testing.assert_allclose(back, a, atol=1e-9)
+    order = np.argsort(a, axis=None, kind="stable")
+    g = mvt.igamma(a, gamma).ravel()[order]
+    assert np.all(np.diff(g) >= -1e-15)
+
+
+def test_igamma_errors():
+    with pytest.raises(ValueError, match="igamma: argument 'gamma' must be > 0"):
+        mvt.igamma(np.ones((2, 2)), 0)
+    with pytest.raises(ValueError, match="igamma: argument 'maxval' must be > 0"):
+        mvt.igamma(np.ones((2, 2)), 1, 0)
+    with pytest.raises(ValueError, match="igamma: argument 'im' must be non-negative"):
+        mvt.igamma(np.array([[-0.5, 1]]), 2)
+    with pytest.raises(TypeError, match="igamma: argument 'gamma'"):
+        mvt.igamma(np.ones((2, 2)), "sRGB")
+
+
+# ---------------------------------------------------------------- imono
+def test_imono_rec601_values():
+    px = np.array([[[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255]]], np.uint8)
+    np.testing.assert_allclose(mvt.imono(px), [[0.299 * 255, 0.587 * 255, 0.114 * 255, 255]])
+    np.testing.assert_allclose(mvt.imono(px, method="rec709"),
+                               [[0.2125 * 255, 0.7154 * 255, 0.0721 * 255, 255]], atol=1e-9)
+    v = mvt.imono(px, method="value")
+    assert v.dtype == np.uint8 and v.tolist() == [[255, 255, 255, 255]]
+
+
+def test_imono_real_image(astronaut):
+    g = mvt.imono(astronaut)
+    assert g.shape == astronaut.shape[:2] and g.dtype == np.float64
+    x = astronaut.astype(float)
+    np.testing.assert_allclose(g, 0.299 * x[..., 0] + 0.587 * x[..., 1] + 0.114 * x[..., 2],
+                               atol=1e-9)
+    assert 0 <= g.min() and g.max() <= 255
+    np.testing.assert_array_equal(mvt.imono(astronaut, method="VALUE"), astronaut.max(axis=2))
+
+
+def test_imono_errors(camera):
+    with pytest.raises(ValueError, match="imono: argument 'rgb' must be a 3-D image"):
+        mvt.imono(camera)
+    with pytest.raises(ValueError, match="imono: argument 'rgb' must have 3 planes"):
+        mvt.imono(np.ones((4, 4, 4)))
+    with pytest.raises(ValueError, match="imono: argument 'method' must be one of"):
+        mvt.imono(np.ones((4, 4, 3)), method="average")
+
+
+# ---------------------------------------------------------------- inormhist
+def test_inormhist_hand_values():
+    im = np.array([[0, 0, 0, 1], [1, 2, 7, 7]], np.uint8)
+    # cdf at 0,1,2,7 = 3,5,6,8; cdf_min 3, N 8: (cdf - 3) * 255 / 5
+    expected = np.array([[0, 0, 0, 102], [102, 153, 255, 255]], float)
+    np.testing.assert_allclose(mvt.inormhist(im), expected)
+    # the same levels as floats, on another scale, give the same result
+    np.testing.assert_allclose(mvt.inormhist(im / 7.0), expected)
+    np.testing.assert_allclose(mvt.inormhist(im.astype(np.int32) - 100), expected)
+    np.testing.assert_allclose(mvt.inormhist(im.astype(np.uint16) * 300), expected)
+
+
+def test_inormhist_flat_histogram(camera):
+    out = mvt.inormhist(camera)
+    assert out.min() == 0 and out.max() == 255 and out.dtype == np.float64
+    # the cumulative histogram of the result is (close to) a straight line
+    frac_below = [(out <= t).mean() for t in (64, 128, 192)]
+    np.testing.assert_allclose(frac_below, [0.25, 0.5, 0.75], atol=0.03)
+    # monotone: the order of grey levels is kept
+    order = np.argsort(camera, axis=None, kind="stable")
+    assert np.all(np.diff(out.ravel()[order]) >= 0)
+
+
+def test_inormhist_special_values():
+    assert not mvt.inormhist(np.full((3, 3), 9, np.uint8)).any()
+    im = np.array([[0.1, np.nan, 0.3]])
+    out = mvt.inormhist(im)
+    assert np.isnan(out[0, 1]) and out[0, 0] == 0 and out[0, 2] == 255
+    assert np.isnan(mvt.inormhist(np.full((2, 2), np.nan))).all()
+    np.testing.assert_array_equal(mvt.inormhist(np.array([[True, False]])), [[255.0, 0.0]])
+
+
+def test_inormhist_errors(astronaut):
+    with pytest.raises(ValueError, match="inormhist: argument 'im' must be a 2-D image"):
+        mvt.inormhist(astronaut)
+    with pytest.raises(ValueError, match="inormhist: argument 'im' contains infinite"):
+        mvt.inormhist(np.array([[1.0, np.inf]]))
+
+
+# ---------------------------------------------------------------- istretch
+def test_istretch_values_and_joint_planes():
+    rgb = np.zeros((1, 2, 3), np.uint8)
+    rgb[0, 0] = (10, 20, 30)
+    rgb[0, 1] = (50, 60, 110)
+    out = mvt.istretch(rgb)
+    np.testing.assert_allclose(out, (rgb - 10.0) / 100)          # min 10, max 110 over planes
+    np.testing.assert_allclose(mvt.istretch(rgb, 255), (rgb - 10.0) / 100 * 255)
+    np.testing.assert_allclose(mvt.istretch(np.array([[-2.0, 2.0]]), -1), [[0.0, -1.0]])
+
+
+def test_istretch_constant_and_nan():
+    assert np.array_equal(mvt.istretch(np.full((3, 2), 5.0)), np.zeros((3, 2)))
+    out = mvt.istretch(np.array([[1.0, np.nan, 3.0]]))
+    assert out[0, 0] == 0 and np.isnan(out[0, 1]) and out[0, 2] == 1
+    assert np.isnan(mvt.istretch(np.full((2, 2), np.nan))).all()
+    with pytest.raises(ValueError, match="istretch: argument 'im' contains infinite"):
+        mvt.istretch(np.array([[1.0, -np.inf]]))
+    with pytest.raises(ValueError, match="istretch: argument 'newmax' must be finite"):
+        mvt.istretch(np.ones((2, 2)), np.nan)
+
+
+@given(arrays(st.sampled_from([np.uint8, np.int16, np.float64]),
+              st.tuples(st.integers(1, 6), st.integers(1, 6), st.sampled_from([1, 3])),
+              elements=st.integers(0, 200)),
+       st.floats(0.5, 1000))
+def test_istretch_range(a, newmax):
+    if a.dtype != np.uint8:
+        a = a - 100                                   # negative values too
+    out = mvt.istretch(a, newmax)
+    assert out.dtype == np.float64 and out.shape == a.shape
+    assert out.min() == 0
+    if a.max() > a.min():
+        assert out.max() == pytest.approx(newmax)
+        # affine: order and ratios of differences are kept
+        x = a.astype(float).ravel()
+        np.testing.assert_allclose(out.ravel(), (x - x.min()) / (x.max() - x.min()) * newmax)
+    else:
+        assert out.max() == 0
