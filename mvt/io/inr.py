@@ -258,7 +258,8 @@ def saveinr(fname: str | os.PathLike, im: Any) -> None:
         File name; ``.inr`` is appended when it has no extension.
     im : (H, W) or (H, W, V) array_like
         The image. XDIM is written as the number of columns ``W`` and YDIM as the number of rows
-        ``H``; a third axis is written as VDIM samples per pixel (e.g. 3 for RGB). float32 and
+        ``H``; a third axis is written as VDIM samples per pixel (e.g. 3 for RGB; a single
+        plane reads back as ``(H, W)``). float32 and
         float64 are written as ``TYPE=float`` (PIXSIZE 32 or 64), other floats as float32 when
         exact, else float64; unsigned integers as ``unsigned fixed``, signed integers as
         ``signed fixed``, bool as 8-bit ``unsigned fixed`` 0/1. Samples are big-endian

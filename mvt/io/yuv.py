@@ -100,7 +100,8 @@ def _ratio(text: str) -> Fraction | None:
 class YUVStream:
     """An open YUV4MPEG2 stream, returned by :func:`yuvopen`.
 
-    It is a context manager (closing the file) and an iterator of :class:`YUVFrame`.
+    It is a context manager (closing the file) and an iterator of :class:`YUVFrame`; iterating
+    to the end of the stream closes it too (then :meth:`read` keeps returning ``None``).
 
     Attributes
     ----------
@@ -134,6 +135,7 @@ class YUVStream:
         self._pos = 0
         self.frame = 0
         self.closed = False
+        self._ended = False
         line = self._line("the stream header")
         if line is None or not line.startswith(_MAGIC):
             raise FormatError(name, 0, f"not a YUV4MPEG2 stream: it starts with "
@@ -247,10 +249,13 @@ class YUVStream:
 
     def _frame(self, keep: bool) -> YUVFrame | None:
         if self.closed:
+            if self._ended:
+                return None
             raise ValueError(f"yuvread: the stream {self.name!r} is closed")
         start = self._pos
         line = self._line(f"the header of frame {self.frame}")
         if line is None:
+            self._ended = True
             return None
         if not (line == b"FRAME" or line.startswith(b"FRAME ")):
             raise FormatError(self.name, start, f"expected a FRAME header for frame {self.frame}, "
@@ -306,6 +311,7 @@ class YUVStream:
     def __next__(self) -> YUVFrame:
         frame = self.read()
         if frame is None:
+            self.close()  # the end: release the file even if the loop was not in a with block
             raise StopIteration
         return frame
 
