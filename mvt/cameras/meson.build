@@ -1,1 +1,2 @@
-py.install_sources(['__init__.py', 'transforms.py'], subdir: 'mvt/cameras')
+py.install_sources(['__init__.py', 'transforms.py', 'params.py', 'projection.py',
+                    'gcamera.py', 'calibration.py'], subdir: 'mvt/cameras')

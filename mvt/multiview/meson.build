@@ -1,1 +1,2 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/multiview')
+py.install_sources(['__init__.py', '_estimate.py', 'homography.py', 'fundamental.py'],
+                   subdir: 'mvt/multiview')

@@ -1,0 +1,315 @@
+"""Plane-to-plane homographies: ``homography`` (estimation, with RANSAC), ``homtrans`` (apply one
+to points) and ``invhomog`` (Faugeras-Lustman decomposition into motion and plane)."""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from .._records import RecordArray
+from .._util import check_points, describe
+from ._estimate import apply, check_how, check_pair, normaliser, ransac, ransac_args, \
+    scale_unit33, solve
+
+__all__ = ["RansacResult", "homography", "homtrans", "invhomog", "check_matrix33"]
+
+
+class RansacResult(NamedTuple):
+    """Result of ``homography(..., 'ransac')`` and ``fmatrix(..., 'ransac')``."""
+
+    M: np.ndarray
+    """(3, 3) the estimated homography or fundamental matrix."""
+    inliers: np.ndarray
+    """(N,) bool: the correspondences consistent with ``M`` within the threshold."""
+
+
+def check_matrix33(M: Any, func: str, name: str) -> np.ndarray:
+    """``M`` as a finite (3, 3) float64 array."""
+    if M is None or isinstance(M, (str, bytes)):
+        raise TypeError(f"{func}: argument {name!r} must be a 3x3 matrix, got {describe(M)}")
+    arr = np.asarray(M)
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{func}: argument {name!r} must be a real 3x3 matrix, got {describe(arr)}")
+    if arr.shape != (3, 3):
+        raise ValueError(f"{func}: argument {name!r} must be a 3x3 matrix, got {describe(arr)}")
+    arr = arr.astype(np.float64)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{func}: argument {name!r} contains NaN or infinite values")
+    return arr
+
+
+def _design(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
+    """Two rows per correspondence of the homogeneous system A h = 0 (h = H row-major)."""
+    n = len(pa)
+    A = np.zeros((2 * n, 9))
+    xe, ye, xd, yd = pa[:, 0], pa[:, 1], pb[:, 0], pb[:, 1]
+    A[0::2, 0], A[0::2, 1], A[0::2, 2] = xe, ye, 1.0
+    A[0::2, 6], A[0::2, 7], A[0::2, 8] = -xe * xd, -ye * xd, -xd
+    A[1::2, 3], A[1::2, 4], A[1::2, 5] = xe, ye, 1.0
+    A[1::2, 6], A[1::2, 7], A[1::2, 8] = -xe * yd, -ye * yd, -yd
+    return A
+
+
+def _fit(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray:
+    Ta, Tb = normaliser(pa), normaliser(pb)
+    h = solve(_design(apply(Ta, pa), apply(Tb, pb)), how, "homography", "homography")
+    H = np.linalg.inv(Tb) @ h.reshape(3, 3) @ Ta
+    return scale_unit33(H)
+
+
+def _transfer(H: np.ndarray, p: np.ndarray) -> np.ndarray:
+    x = p @ H[:, :2].T + H[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return x[:, :2] / x[:, 2:3]
+
+
+def homography(
+    Pa: Any,
+    Pb: Any,
+    how: str = "lsq",
+    iter: int = 1000,
+    thresh: float = 1.0,
+    how2: str = "lsq",
+    *,
+    rng: Any = None,
+) -> np.ndarray | RansacResult:
+    """Estimate the homography that maps one set of image-plane points onto another.
+
+    Parameters
+    ----------
+    Pa, Pb : (N, 2) array_like
+        Corresponding points ``[x, y]`` (pixels) in the first and second image; ``H`` maps ``Pa``
+        to ``Pb``. The world points must be coplanar (or the camera only rotated).
+    how : {'lsq', 'svd', 'pinv', 'eig', 'ransac'}, default 'lsq'
+        Method. 'lsq', 'svd' and 'pinv' fix ``H[2, 2] = 1`` and solve the two equations per point
+        in the 8 other unknowns in the least-squares sense (``lstsq``, the SVD pseudo-inverse, or
+        the normal equations); 'eig' takes all 9 unknowns as the eigenvector of ``AᵀA`` with the
+        smallest eigenvalue; 'ransac' rejects outliers (below).
+    iter : int, default 1000
+        RANSAC only: the maximum number of 4-point samples (it stops earlier once an outlier-free
+        sample has been drawn with 99.9 % confidence).
+    thresh : float, default 1.0
+        RANSAC only: a correspondence is an inlier when both transfer distances
+        ``|pb - H·pa|`` and ``|pa - H⁻¹·pb|`` are at most ``thresh`` pixels.
+    how2 : {'lsq', 'svd', 'pinv', 'eig'}, default 'lsq'
+        RANSAC only: the method used on each sample and for the final fit on all inliers.
+    rng : None, int or numpy.random.Generator, optional
+        RANSAC only: the random generator or seed, for reproducible results.
+
+    Returns
+    -------
+    H : (3, 3) ndarray of float64
+        The homography, scaled so that ``H[2, 2] == 1`` (unit Frobenius norm in the rare case that
+        element is 0). For ``how='ransac'``, a :class:`RansacResult` named tuple ``(H, inliers)``
+        with the boolean inlier mask (N,).
+
+    Raises
+    ------
+    ValueError
+        Fewer than 4 points, NaN coordinates, all points collinear, a degenerate configuration
+        (e.g. three of four points on a line), or no RANSAC consensus.
+
+    Notes
+    -----
+    Every method works on Hartley-conditioned coordinates (each point set centred and scaled to
+    mean distance sqrt(2)), which makes the fit accurate at pixel scale; Release 2 solved the raw
+    system. For exact data all methods give the same ``H``.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``homography`` and ``examples/homtest``.
+    M. A. Fischler and R. C. Bolles, "Random sample consensus", Comm. ACM 24, 1981.
+    R. Hartley and A. Zisserman, *Multiple View Geometry*, 2nd ed., chapter 4.
+
+    Examples
+    --------
+    The manual's ``homtest``: planar points 8 m in front of a Pulnix camera, seen again after
+    the camera moved:
+
+    >>> C = camcalp(pulnix())
+    >>> points = [[0, 0.3, 0], [-1, -1, 0], [-1, 1, 0], [1, -1, 0], [1, 1, 0]]
+    >>> uv0 = camera(C, points, transl(0, 0, 8))
+    >>> uvf = camera(C, points, transl(0, 0, 8), transl(2, 1, 0) @ trotx(0.5))
+    >>> H = homography(uv0, uvf)
+    >>> H.round(4) + 0.0
+    array([[   0.9573,   -0.1338, -136.3047],
+           [   0.    ,    0.7376,  366.5758],
+           [   0.    ,   -0.0005,    1.    ]])
+    >>> bool(np.abs(homtrans(H, uv0) - uvf).max() < 1e-9)
+    True
+    """
+    how = check_how(how, "homography")
+    if how != "ransac":
+        pa, pb = check_pair("homography", Pa, Pb, 4)
+        return _fit(pa, pb, how)
+    n_iter, th, how2 = ransac_args("homography", iter, thresh, how2)
+    pa, pb = check_pair("homography", Pa, Pb, 4)
+
+    def fit(idx: np.ndarray) -> np.ndarray | None:
+        try:
+            return _fit(pa[idx], pb[idx], how2)
+        except (ValueError, np.linalg.LinAlgError):
+            return None
+
+    def errors(H: np.ndarray) -> np.ndarray:
+        try:
+            Hi = np.linalg.inv(H)
+        except np.linalg.LinAlgError:
+            return np.full((len(pa), 2), np.inf)
+        e = np.column_stack([np.hypot(*(_transfer(H, pa) - pb).T),
+                             np.hypot(*(_transfer(Hi, pb) - pa).T)])
+        return np.where(np.isnan(e), np.inf, e)
+
+    H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng)
+    return RansacResult(H, inliers)
+
+
+def homtrans(H: Any, p: Any) -> np.ndarray:
+    """Transform image-plane points by a homography.
+
+    Parameters
+    ----------
+    H : (3, 3) array_like
+        The homography.
+    p : (N, 2) or (N, 3) array_like
+        Points, one per row: Euclidean ``[x, y]`` or homogeneous ``[x, y, w]``.
+
+    Returns
+    -------
+    (N, 2) ndarray of float64
+        The transformed points in Euclidean form (each divided by its homogeneous scale), so that
+        the manual's ``homtrans(H, uv0) - uvf`` works; a point mapped to infinity gives ``inf`` or
+        ``nan``. (The manual says N×3 homogeneous; Release 2's code returned N×2, as here.)
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``homtrans``.
+
+    Examples
+    --------
+    >>> H = np.array([[2.0, 0, 1], [0, 2, 0], [0, 0, 1]])
+    >>> homtrans(H, [[1, 1], [0, 3]])
+    array([[3., 2.],
+           [1., 6.]])
+    >>> homtrans(H, [[2, 2, 2]])
+    array([[3., 2.]])
+    """
+    H = check_matrix33(H, "homtrans", "H")
+    pts = check_points(p, "homtrans", "p", ncols=(2, 3))
+    if pts.shape[1] == 2:
+        pts = np.hstack([pts, np.ones((pts.shape[0], 1))])
+    x = pts @ H.T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return x[:, :2] / x[:, 2:3]
+
+
+def _close(a: float, b: float, scale: float) -> bool:
+    return abs(a - b) < 1e-6 * scale
+
+
+def invhomog(H: Any, m: Any = None) -> RecordArray:
+    """Decompose a homography into camera motion and plane (Faugeras and Lustman).
+
+    Parameters
+    ----------
+    H : (3, 3) array_like
+        A homography between two views of a plane in *normalised* (calibrated) image
+        coordinates, ``H ∝ d·R + t·nᵀ`` (for pixel coordinates use ``inv(K) @ H @ K``). Any scale.
+    m : (2,) array_like, optional
+        A normalised image point ``[x, y]`` (first view) known to lie on the plane: only
+        solutions that put it in front of both cameras are kept (``H[2] @ [m, 1] / d > 0`` and
+        ``n @ [m, 1] / d > 0``).
+
+    Returns
+    -------
+    RecordArray
+        One record per solution with fields ``R`` (3, 3) rotation, ``t`` (3,) translation,
+        ``n`` (3,) unit plane normal and ``d`` the distance of the plane from the first camera in
+        the units of ``t`` (the scale of ``H`` fixes it). ``(R, t)`` is the motion from the first
+        camera frame to the second, ``x2 = R·x1 + t``, for points on the plane ``n·x1 = d``, and
+        every solution reproduces ``H`` up to its scale: ``H ∝ d·R + t·nᵀ``.
+
+        With three distinct singular values there are 8 solutions (4 motions, each with ``t, n,
+        d`` and ``-t, -n, -d``). With two equal singular values (motion along the plane normal)
+        there are 4; with all three equal (pure rotation, ``t = 0``), one, with ``t = 0`` and the
+        plane undetermined (``n`` is NaN, ``d`` the scale of ``H``). Release 2 crashed on the
+        all-equal case.
+
+    Raises
+    ------
+    ValueError
+        If ``H`` is singular or contains NaN.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, ``invhomog``. O. Faugeras and F. Lustman, "Motion
+    and structure from motion in a piecewise planar environment", Int. J. Pattern Recognition
+    and Artificial Intelligence 2(3), 1988, pp. 485-508.
+
+    Examples
+    --------
+    >>> R = trotx(0.1)[:3, :3]; t = np.array([0.2, 0.0, 0.1]); n = np.array([0.0, 0.0, 1.0])
+    >>> s = invhomog(R + np.outer(t, n) / 2.0)      # plane z = 2
+    >>> len(s)
+    8
+    >>> any(np.allclose(r.R, R) and np.allclose(r.n, n) and np.isclose(r.d, 2) for r in s)
+    True
+    """
+    A = check_matrix33(H, "invhomog", "H")
+    U, sv, Vt = np.linalg.svd(A)
+    d1, d2, d3 = sv
+    if not d3 > 1e-12 * d1:
+        raise ValueError("invhomog: argument 'H' is singular; it is not a homography")
+    V = Vt.T
+    s = float(np.linalg.det(U) * np.linalg.det(V))
+    sols: list[tuple[np.ndarray, np.ndarray, np.ndarray, float]] = []
+
+    def add(Rp: np.ndarray, tp: np.ndarray, npr: np.ndarray, dp: float) -> None:
+        R = s * U @ Rp @ Vt
+        t = U @ tp
+        n = V @ npr
+        d = s * dp
+        for R2, t2, n2, dd in sols:
+            if np.allclose(R, R2, atol=1e-9) and np.allclose(n, n2, atol=1e-9) and \
+                    np.allclose(t, t2, atol=1e-9 * d1) and abs(d - dd) <= 1e-9 * d1:
+                return
+        sols.append((R, t, n, d))
+
+    if _close(d1, d3, d1):  # pure rotation
+        R = s * U @ Vt
+        sols.append((R, np.zeros(3), np.full(3, np.nan), s * d2))
+    else:
+        den = d1 * d1 - d3 * d3
+        x1 = np.sqrt(max(d1 * d1 - d2 * d2, 0.0) / den)
+        x3 = np.sqrt(max(d2 * d2 - d3 * d3, 0.0) / den)
+        root = np.sqrt(max((d1 * d1 - d2 * d2) * (d2 * d2 - d3 * d3), 0.0))
+        for e1, e3 in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+            npr = np.array([e1 * x1, 0.0, e3 * x3])
+            # d' = d2
+            st = e1 * e3 * root / ((d1 + d3) * d2)
+            ct = (d2 * d2 + d1 * d3) / ((d1 + d3) * d2)
+            Rp = np.array([[ct, 0, -st], [0, 1, 0], [st, 0, ct]])
+            tp = (d1 - d3) * np.array([e1 * x1, 0.0, -e3 * x3])
+            add(Rp, tp, npr, d2)
+        for e1, e3 in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+            npr = np.array([e1 * x1, 0.0, e3 * x3])
+            # d' = -d2
+            sp = e1 * e3 * root / ((d1 - d3) * d2)
+            cp = (d1 * d3 - d2 * d2) / ((d1 - d3) * d2)
+            Rp = np.array([[cp, 0, sp], [0, -1, 0], [sp, 0, -cp]])
+            tp = (d1 + d3) * np.array([e1 * x1, 0.0, e3 * x3])
+            add(Rp, tp, npr, -d2)
+    if m is not None:
+        mp = check_points(m, "invhomog", "m", ncols=2)
+        if mp.shape[0] != 1:
+            raise ValueError(f"invhomog: argument 'm' must be one point [x, y], got {describe(m)}")
+        mh = np.append(mp[0], 1.0)
+        sols = [q for q in sols if (A[2] @ mh) / q[3] > 0 and
+                (np.isnan(q[2]).any() or (q[2] @ mh) / q[3] > 0)]
+    return RecordArray({
+        "R": np.array([q[0] for q in sols]).reshape(-1, 3, 3),
+        "t": np.array([q[1] for q in sols]).reshape(-1, 3),
+        "n": np.array([q[2] for q in sols]).reshape(-1, 3),
+        "d": np.array([q[3] for q in sols], dtype=np.float64),
+    }, record_name="Motion")
