@@ -6,8 +6,8 @@ tables (the CIE 1931 colour matching functions, the ASTM G173-03 solar spectra) 
 ``mvt/data`` and read on first use.
 """
 
-from .planck import blackbody
 from .cie import ccxyz, cmfxyz, rluminos
+from .planck import blackbody
 from .rgb import RGB709_TO_XYZ, XYZ, rgb2xyz
 from .spectra import CCD_RESPONSE_POINTS, ccdresponse, solar
 

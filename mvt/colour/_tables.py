@@ -60,7 +60,7 @@ def to_nm(lam_m: np.ndarray) -> np.ndarray:
     return np.round(lam_m * 1e9, 9)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def cie1931() -> tuple[np.ndarray, np.ndarray]:
     """The CIE 1931 2-degree colour matching functions at 1 nm, 360..830 nm.
 
@@ -79,9 +79,9 @@ def cie1931() -> tuple[np.ndarray, np.ndarray]:
 ASTM_G173_SPECTRA = ("global", "direct", "extraterrestrial")
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def astm_g173() -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """The ASTM G173-03 reference solar spectra, 280..4000 nm (0.5, 1 and 5 nm steps).
+    """The ASTM G173-03 reference solar spectra, 280..4000 nm (0.5 nm, then 1 nm, then 5 nm).
 
     Returns
     -------

@@ -101,8 +101,8 @@ def solar(lam: Any, spectrum: str = "global") -> Any:
     float or ndarray of float64
         Spectral irradiance in W/m^2/nm, of the shape of ``lam`` (a NumPy scalar for a scalar):
         the table's values at its wavelengths (every 0.5 nm from 280 to 400 nm, every 1 nm to
-        1700 nm, every 5 nm to 4000 nm), linearly interpolated between them; NaN outside
-        280..4000 nm.
+        1700 nm, then 1702 nm and every 5 nm from 1705 to 4000 nm), linearly interpolated
+        between them; NaN outside 280..4000 nm.
 
     Raises
     ------
