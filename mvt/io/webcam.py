@@ -87,6 +87,8 @@ def _decode_image(data: bytes, name: str, max_pixels: int) -> np.ndarray:
                 out = np.asarray(img.convert("RGB"))
     except FormatError:
         raise
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as exc:
+        raise FormatError(name, 0, f"the image claims too many pixels ({exc})") from None
     except MemoryError:
         raise FormatError(name, 0, "the image is too large to decode") from None
     except Exception as exc:  # any failure inside the decoder means malformed data
