@@ -1,1 +1,1 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/hough')
+py.install_sources(['__init__.py', 'peaks.py', 'show.py', 'transform.py'], subdir: 'mvt/hough')

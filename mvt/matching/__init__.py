@@ -1,3 +1,7 @@
 """Feature tracking and matching: ZNCC, template search, subpixel peaks."""
 
-__all__: list[str] = []
+from . import similarity, subpix
+from .similarity import *  # noqa: F403
+from .subpix import *  # noqa: F403
+
+__all__ = sorted(similarity.__all__ + subpix.__all__)

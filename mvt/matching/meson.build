@@ -1,1 +1,1 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/matching')
+py.install_sources(['__init__.py', 'similarity.py', 'subpix.py'], subdir: 'mvt/matching')

@@ -1,0 +1,264 @@
+"""Kernels of iharris: separable zero-padded convolution, the corner strength, local maxima and
+the greedy selection of corners with a minimum separation.
+
+Hot because each is a pass over every pixel (ten 1-D convolution passes for a grey image) or,
+for the selection with ``distance > 0``, a check of every candidate (10^4..10^5 in a large image)
+against the corners already accepted; a bucket grid of cell size ``distance`` keeps that check to
+the 3x3 neighbouring cells, so the loop is linear in the number of candidates.
+
+Convolutions follow MATLAB ``conv2(a, k, 'same')``: true convolution, zeros outside the array,
+``out[i] = sum_j k[j] a[i + L//2 - j]`` for a kernel of length ``L``.
+"""
+
+#pythran export conv_rows(float64[:, :], float64[:])
+#pythran export conv_cols(float64[:, :], float64[:])
+#pythran export strength(float64[:, :], float64[:, :], float64[:, :], float64, bool)
+#pythran export harris_separable(float[:, :, :], float[], float[], float[], float, bool)
+#pythran export local_maxima(float64[:, :], int64)
+#pythran export select_separated(int64[:], int64[:], float64, int64, int64, int64, int64)
+import numpy as np
+
+
+def conv_cols(a, k):
+    """Convolve every column of ``a`` with ``k`` (along axis 0), zero padding, 'same' crop."""
+    n = a.shape[0]
+    m = a.shape[1]
+    L = k.shape[0]
+    c = L // 2
+    out = np.zeros((n, m))
+    for i in range(n):
+        for j in range(L):
+            src = i + c - j
+            if 0 <= src < n:
+                kj = k[j]
+                for q in range(m):
+                    out[i, q] += kj * a[src, q]
+    return out
+
+
+def conv_rows(a, k):
+    """Convolve every row of ``a`` with ``k`` (along axis 1), zero padding, 'same' crop."""
+    n = a.shape[0]
+    m = a.shape[1]
+    L = k.shape[0]
+    c = L // 2
+    out = np.zeros((n, m))
+    lo = min(L - 1 - c, m)  # q >= lo: no source index below 0
+    hi = max(m - c, lo)     # q < hi: no source index above m - 1
+    for i in range(n):
+        for q in range(m):
+            if lo <= q < hi:
+                s = 0.0
+                for j in range(L):
+                    s += k[j] * a[i, q + c - j]
+                out[i, q] = s
+            else:
+                s = 0.0
+                for j in range(L):
+                    src = q + c - j
+                    if 0 <= src < m:
+                        s += k[j] * a[i, src]
+                out[i, q] = s
+    return out
+
+
+def harris_separable(im, kc, kr, g, k, harris):
+    """The whole corner-strength computation of iharris, band by band.
+
+    ``im`` is ``(P, H, W)`` (planes first); the x-derivative kernel is ``outer(kc, kr)`` (its
+    transpose gives the y derivative) and the smoothing kernel ``outer(g, g)``. Returns
+    ``(C, a, b, c)``: the strength and the smoothed ``Ix^2``, ``Iy^2``, ``Ix Iy`` summed over the
+    planes, each ``(H, W)`` float64; the same numbers, up to rounding order, as
+    :func:`conv_cols`, :func:`conv_rows` and :func:`strength` applied in turn. The image is
+    processed in bands of rows so that the intermediates stay in the cache; each band
+    recomputes the few products rows its smoothing needs above and below it.
+    """
+    P = im.shape[0]
+    n = im.shape[1]
+    m = im.shape[2]
+    cc = kc.shape[0] // 2
+    cr = kr.shape[0] // 2
+    cg = g.shape[0] // 2
+    band = 16
+    rows = band + 2 * cg
+    tc = np.zeros(m)
+    tr = np.zeros(m)
+    A = np.zeros((rows, m))
+    B = np.zeros((rows, m))
+    X = np.zeros((rows, m))
+    va = np.zeros(m)
+    vb = np.zeros(m)
+    vx = np.zeros(m)
+    C = np.zeros((n, m))
+    a = np.zeros((n, m))
+    b = np.zeros((n, m))
+    c = np.zeros((n, m))
+    for r0 in range(0, n, band):
+        r1 = min(r0 + band, n)
+        p0 = max(r0 - cg, 0)
+        p1 = min(r1 + cg, n)
+        for i in range(p1 - p0):
+            for q in range(m):
+                A[i, q] = 0.0
+                B[i, q] = 0.0
+                X[i, q] = 0.0
+        # the gradient products of rows p0..p1-1, summed over the planes
+        for p in range(P):
+            for i in range(p0, p1):
+                for q in range(m):
+                    tc[q] = 0.0
+                    tr[q] = 0.0
+                for j in range(kc.shape[0]):
+                    src = i + cc - j
+                    if 0 <= src < n:
+                        kj = kc[j]
+                        for q in range(m):
+                            tc[q] += kj * im[p, src, q]
+                for j in range(kr.shape[0]):
+                    src = i + cr - j
+                    if 0 <= src < n:
+                        kj = kr[j]
+                        for q in range(m):
+                            tr[q] += kj * im[p, src, q]
+                for q in range(m):
+                    ix = _vec_at(tc, q, kr, cr, m)
+                    iy = _vec_at(tr, q, kc, cc, m)
+                    A[i - p0, q] += ix * ix
+                    B[i - p0, q] += iy * iy
+                    X[i - p0, q] += ix * iy
+        # smoothing (down the columns, then along the rows) and the strength of rows r0..r1-1
+        for i in range(r0, r1):
+            for q in range(m):
+                va[q] = 0.0
+                vb[q] = 0.0
+                vx[q] = 0.0
+            for j in range(g.shape[0]):
+                src = i + cg - j
+                if 0 <= src < n:
+                    gj = g[j]
+                    for q in range(m):
+                        va[q] += gj * A[src - p0, q]
+                        vb[q] += gj * B[src - p0, q]
+                        vx[q] += gj * X[src - p0, q]
+            for q in range(m):
+                sa = _vec_at(va, q, g, cg, m)
+                sb = _vec_at(vb, q, g, cg, m)
+                sx = _vec_at(vx, q, g, cg, m)
+                a[i, q] = sa
+                b[i, q] = sb
+                c[i, q] = sx
+                det = sa * sb - sx * sx
+                t = sa + sb
+                if harris:
+                    C[i, q] = det - k * t * t
+                elif t != 0.0:
+                    C[i, q] = det / t
+    return C, a, b, c
+
+
+def _vec_at(v, q, k, c, m):
+    """``sum_j k[j] v[q + c - j]`` with zeros outside ``0..m-1``."""
+    s = 0.0
+    L = k.shape[0]
+    if q + c - L + 1 >= 0 and q + c < m:
+        for j in range(L):
+            s += k[j] * v[q + c - j]
+    else:
+        for j in range(L):
+            src = q + c - j
+            if 0 <= src < m:
+                s += k[j] * v[src]
+    return s
+
+
+def strength(a, b, c, k, harris):
+    """Harris ``a b - c^2 - k (a + b)^2`` or Noble ``(a b - c^2) / (a + b)`` (0 where a + b = 0)."""
+    n = a.shape[0]
+    m = a.shape[1]
+    out = np.zeros((n, m))
+    for i in range(n):
+        for q in range(m):
+            ai = a[i, q]
+            bi = b[i, q]
+            ci = c[i, q]
+            det = ai * bi - ci * ci
+            tr = ai + bi
+            if harris:
+                out[i, q] = det - k * tr * tr
+            elif tr != 0.0:
+                out[i, q] = det / tr
+    return out
+
+
+def local_maxima(C, e):
+    """Row and column indices (row-major order) of the pixels strictly greater than their 8
+    neighbours, with ``max(e, 1) <= row < n - max(e, 1)`` and likewise for the column (a pixel on
+    the image edge is never a strict maximum when the edge is replicated)."""
+    n = C.shape[0]
+    m = C.shape[1]
+    g = max(e, 1)
+    rows = np.zeros(0, dtype=np.int64)
+    cols = np.zeros(0, dtype=np.int64)
+    count = 0
+    cap = 0
+    for i in range(g, n - g):
+        for q in range(g, m - g):
+            v = C[i, q]
+            if (v > C[i - 1, q - 1] and v > C[i - 1, q] and v > C[i - 1, q + 1]
+                    and v > C[i, q - 1] and v > C[i, q + 1]
+                    and v > C[i + 1, q - 1] and v > C[i + 1, q] and v > C[i + 1, q + 1]):
+                if count == cap:
+                    cap = 2 * cap + 1024
+                    nr = np.zeros(cap, dtype=np.int64)
+                    nc = np.zeros(cap, dtype=np.int64)
+                    nr[:count] = rows[:count]
+                    nc[:count] = cols[:count]
+                    rows = nr
+                    cols = nc
+                rows[count] = i
+                cols[count] = q
+                count += 1
+    return rows[:count].copy(), cols[:count].copy()
+
+
+def select_separated(x, y, distance, nfeat, nrows, ncols, cell):
+    """Accept candidates in the given order, skipping any closer than ``distance`` to one
+    already accepted, until ``nfeat`` are accepted. Returns the accepted indices (int64).
+
+    ``x`` and ``y`` are 0-based integer pixel coordinates inside ``nrows x ncols``; ``cell`` is
+    the bucket size, ``>= distance`` and ``>= 1``.
+    """
+    gr = nrows // cell + 1
+    gc = ncols // cell + 1
+    head = np.full(gr * gc, -1, dtype=np.int64)
+    nxt = np.full(x.shape[0], -1, dtype=np.int64)
+    out = np.zeros(x.shape[0], dtype=np.int64)
+    d2 = distance * distance
+    n = 0
+    for i in range(x.shape[0]):
+        if n >= nfeat:
+            break
+        bi = y[i] // cell
+        bj = x[i] // cell
+        ok = True
+        for a in range(max(bi - 1, 0), min(bi + 2, gr)):
+            if not ok:
+                break
+            for b in range(max(bj - 1, 0), min(bj + 2, gc)):
+                j = head[a * gc + b]
+                while j >= 0:
+                    dx = float(x[j] - x[i])
+                    dy = float(y[j] - y[i])
+                    if dx * dx + dy * dy < d2:
+                        ok = False
+                        break
+                    j = nxt[j]
+                if not ok:
+                    break
+        if ok:
+            kk = bi * gc + bj
+            nxt[i] = head[kk]
+            head[kk] = i
+            out[n] = i
+            n += 1
+    return out[:n].copy()

@@ -1,0 +1,34 @@
+"""Kernel: voting in the linear Hough accumulator (ihough, ihough_xy).
+
+Hot because every edge point votes once per angle: a 2048x2048 edge image has of the order of
+10^5 edge points, times 64..180 angles, far too many votes for a loop in the interpreter.
+"""
+
+#pythran export hough_vote(float[], float[], float[], float[], float[], float, float, int)
+import numpy as np
+
+
+def hough_vote(x, y, w, costh, sinth, dmin, dinc, nd):
+    """Accumulate the votes of points ``(x[i], y[i])`` with weights ``w[i]``.
+
+    For every point and every angle ``k`` the offset is ``d = y cos(theta_k) + x sin(theta_k)``;
+    the cell row is ``round((d - dmin) / dinc)`` rounded half away from zero (MATLAB ``round``),
+    and the vote is added only when ``0 <= row < nd`` (the others are clipped silently). Returns
+    the ``(nd, nth)`` float64 accumulator, rows offset, columns angle.
+    """
+    nth = costh.shape[0]
+    h = np.zeros((nd, nth))
+    for i in range(x.shape[0]):
+        xi = x[i]
+        yi = y[i]
+        wi = w[i]
+        for k in range(nth):
+            t = (yi * costh[k] + xi * sinth[k] - dmin) / dinc
+            if t > -0.5:  # round(t) >= 0; round(-0.5) = -1 is dropped
+                f = np.floor(t)
+                r = int(f)
+                if t - f >= 0.5:  # exact half-away rounding (t + 0.5 can round up)
+                    r += 1
+                if r < nd:
+                    h[r, k] += wi
+    return h

@@ -1,0 +1,51 @@
+"""Kernel: zero-mean normalised cross-correlation of a template over a search region (imatch).
+
+Hot because the correlation ``sum(t * q)`` is needed at every offset of the search range, one
+template-sized sum per offset; the window sums and sums of squares come from running sums
+(integral images) computed once for the whole region.
+"""
+
+#pythran export zncc_search(float64[:, :], float64, float64[:, :], int64, int64)
+import numpy as np
+
+
+def zncc_search(t, tss, region, ny, nx):
+    """ZNCC of the zero-mean template ``t`` (sum of squares ``tss``) at every offset.
+
+    ``region`` is ``(th + ny - 1, tw + nx - 1)``; the result ``s`` is ``(ny, nx)`` with
+    ``s[i, j]`` the ZNCC of ``t`` with ``region[i:i+th, j:j+tw]``. A window (or template) with
+    no variation has no defined ZNCC and scores -1 (never the best match).
+    """
+    th = t.shape[0]
+    tw = t.shape[1]
+    n = th * tw
+    rh = region.shape[0]
+    rw = region.shape[1]
+    # integral images with a zero first row and column: S[i, j] = sum(region[:i, :j])
+    s1 = np.zeros((rh + 1, rw + 1))
+    s2 = np.zeros((rh + 1, rw + 1))
+    for i in range(rh):
+        a = 0.0
+        b = 0.0
+        for j in range(rw):
+            v = region[i, j]
+            a += v
+            b += v * v
+            s1[i + 1, j + 1] = s1[i, j + 1] + a
+            s2[i + 1, j + 1] = s2[i, j + 1] + b
+    out = np.empty((ny, nx))
+    for i in range(ny):
+        for j in range(nx):
+            num = 0.0
+            for u in range(th):
+                for v in range(tw):
+                    num += t[u, v] * region[i + u, j + v]
+            sq = s1[i + th, j + tw] - s1[i, j + tw] - s1[i + th, j] + s1[i, j]
+            sqq = s2[i + th, j + tw] - s2[i, j + tw] - s2[i + th, j] + s2[i, j]
+            var = sqq - sq * sq / n
+            # rounding can leave a tiny non-zero variance in a constant window
+            if tss <= 0.0 or var <= 1e-12 * sqq:
+                out[i, j] = -1.0
+            else:
+                out[i, j] = num / np.sqrt(tss * var)
+    return out

@@ -1,0 +1,241 @@
+"""Similarity of image patches and template search: zncc, isimilarity, imatch.
+
+All three use the zero-mean normalised cross-correlation
+
+    ZNCC(A, B) = sum((A - mean A) (B - mean B)) / sqrt(sum((A - mean A)**2) sum((B - mean B)**2))
+
+which is 1 for identical patterns and unchanged by a gain ``a > 0`` and an offset ``b`` applied to
+either patch (``a A + b``), so it is insensitive to illumination changes. (The manual prints the
+denominator without the squares; that is a typo, the standard definition is used.)
+
+References
+----------
+Machine Vision Toolbox Release 2 manual: zncc, isimilarity, imatch.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from .._util import check_image, check_int, check_points, describe
+
+__all__ = ["MatchResult", "imatch", "isimilarity", "zncc"]
+
+
+def _patch(a: Any, func: str, name: str) -> np.ndarray:
+    if a is None or isinstance(a, (str, bytes, dict, set)):
+        raise TypeError(f"{func}: argument {name!r} must be a real array, got {describe(a)}")
+    arr = np.asarray(a)
+    if arr.dtype.kind not in "biuf":
+        raise TypeError(f"{func}: argument {name!r} must be a real array, got {describe(arr)}")
+    arr = arr.astype(np.float64)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{func}: argument {name!r} contains NaN or infinite values")
+    return arr
+
+
+def zncc(A: Any, B: Any) -> float:
+    """Zero-mean normalised cross-correlation of two equally sized patches.
+
+    Parameters
+    ----------
+    A, B : array_like, same shape, any real dtype
+        The patches (usually ``(2w+1, 2w+1)``).
+
+    Returns
+    -------
+    float
+        In ``[-1, 1]``; 1 for identical patterns. If either patch is constant (the
+        denominator is below 1e-10) the ZNCC is undefined and 0 is returned, as Release 2.
+
+    Raises
+    ------
+    ValueError
+        If the shapes differ or the patches are empty.
+
+    Examples
+    --------
+    >>> a = np.array([[1, 2], [3, 4]])
+    >>> zncc(a, 10 * a + 5), zncc(a, -a), zncc(a, np.ones((2, 2)))
+    (1.0, -1.0, 0.0)
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual: zncc.
+    """
+    a = _patch(A, "zncc", "A")
+    b = _patch(B, "zncc", "B")
+    if a.shape != b.shape:
+        raise ValueError(f"zncc: arguments 'A' and 'B' must have the same shape, got {a.shape} "
+                         f"and {b.shape}")
+    if a.size == 0:
+        raise ValueError("zncc: the patches are empty")
+    a = a - a.mean()
+    b = b - b.mean()
+    den = np.sqrt(np.sum(a * a) * np.sum(b * b))
+    if den < 1e-10:
+        return 0.0
+    return float(np.clip(np.sum(a * b) / den, -1.0, 1.0))
+
+
+def _centre(c: Any, func: str, name: str) -> tuple[int, int]:
+    p = check_points(c, func, name, ncols=2)
+    if p.shape[0] != 1:
+        raise ValueError(f"{func}: argument {name!r} must be one point [x, y], got {p.shape[0]}")
+    x, y = p[0]
+    if not (float(x).is_integer() and float(y).is_integer()):
+        raise ValueError(f"{func}: argument {name!r} must be integer pixel coordinates [x, y], "
+                         f"got [{x}, {y}]")
+    return int(x), int(y)
+
+
+def isimilarity(im1: Any, im2: Any, c1: Any, c2: Any, w: int) -> float:
+    """ZNCC similarity of the ``(2w+1, 2w+1)`` windows around ``c1`` in ``im1`` and ``c2`` in
+    ``im2``.
+
+    Parameters
+    ----------
+    im1, im2 : (H, W) array_like, any real dtype
+        Greyscale images (they may differ in size).
+    c1, c2 : sequence of 2 ints
+        Window centres ``[x, y]`` (column, row; 0-based).
+    w : int
+        Half-width of the windows, >= 0.
+
+    Returns
+    -------
+    float
+        :func:`zncc` of the two windows, in ``[-1, 1]``. If either window does not lie wholly
+        inside its image the similarity is **0** (as Release 2), so corners near the image
+        edge simply do not match.
+
+    Examples
+    --------
+    >>> im = np.arange(100.0).reshape(10, 10) ** 2
+    >>> round(isimilarity(im, im, [4, 4], [4, 4], 2), 12), isimilarity(im, im, [1, 4], [4, 4], 2)
+    (1.0, 0.0)
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual: isimilarity.
+    """
+    a = check_image(im1, "isimilarity", "im1", ndim=(2,))
+    b = check_image(im2, "isimilarity", "im2", ndim=(2,))
+    x1, y1 = _centre(c1, "isimilarity", "c1")
+    x2, y2 = _centre(c2, "isimilarity", "c2")
+    w = check_int(w, "isimilarity", "w", min=0)
+
+    def inside(im: np.ndarray, x: int, y: int) -> bool:
+        return w <= x < im.shape[1] - w and w <= y < im.shape[0] - w
+
+    if not (inside(a, x1, y1) and inside(b, x2, y2)):
+        return 0.0
+    return zncc(a[y1 - w:y1 + w + 1, x1 - w:x1 + w + 1], b[y2 - w:y2 + w + 1, x2 - w:x2 + w + 1])
+
+
+class MatchResult(NamedTuple):
+    """The result of :func:`imatch`."""
+
+    xm: np.ndarray
+    """``[dx, dy, cc]``: the best offset and its ZNCC score."""
+    s: np.ndarray
+    """The ZNCC score at every offset: ``s[dy - ymin, dx - xmin]``."""
+
+
+def _search(search: Any) -> tuple[int, int, int, int]:
+    s = np.asarray(search)
+    if s.dtype.kind not in "iuf" or s.ndim > 1 or s.size not in (1, 4):
+        raise ValueError("imatch: argument 'search' must be an integer s or "
+                         f"[xmin, xmax, ymin, ymax], got {describe(search)}")
+    v = [check_int(e, "imatch", "search") for e in s.ravel()]
+    if len(v) == 1:
+        if v[0] < 0:
+            raise ValueError(f"imatch: argument 'search' must be >= 0, got {v[0]}")
+        v = [-v[0], v[0], -v[0], v[0]]
+    xmin, xmax, ymin, ymax = v
+    if xmax < xmin or ymax < ymin:
+        raise ValueError(f"imatch: argument 'search' needs xmin <= xmax and ymin <= ymax, got {v}")
+    return xmin, xmax, ymin, ymax
+
+
+def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchResult:
+    """Find where the window of ``im1`` around ``(x, y)`` best matches in ``im2``.
+
+    The template is the ``(2 w2 + 1)``-square window of ``im1`` centred at ``(x, y)``. It is
+    compared by ZNCC with the window of ``im2`` centred at ``(x + dx, y + dy)`` for every offset
+    ``xmin <= dx <= xmax``, ``ymin <= dy <= ymax``.
+
+    Parameters
+    ----------
+    im1, im2 : (H, W) array_like, any real dtype
+        Greyscale images (they may differ in size).
+    x, y : int
+        Template centre: column and row in ``im1`` (0-based).
+    w2 : int
+        Half-width of the template, >= 0.
+    search : int or sequence of 4 ints
+        ``[xmin, xmax, ymin, ymax]``, offsets relative to ``(x, y)``; a scalar ``s`` means
+        ``[-s, s, -s, s]``.
+
+    Returns
+    -------
+    MatchResult(xm, s)
+        ``xm`` is ``[dx, dy, cc]`` (float64): the offset of the best match and its score, the
+        first maximum with ``dx`` varying slowest (ties go to the smallest ``dx``, then ``dy``);
+        ``s`` is the ``(ymax - ymin + 1, xmax - xmin + 1)`` float64 score surface, rows ``dy``
+        and columns ``dx``. A window of ``im2`` (or the template) with no variation has no ZNCC
+        and scores -1.
+
+    Raises
+    ------
+    ValueError
+        If the template does not lie inside ``im1``, or a searched window leaves ``im2``
+        (Release 2 returned empty results); the message gives the allowed range.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(0)
+    >>> im = rng.random((40, 40))
+    >>> shifted = np.roll(im, (2, -3), axis=(0, 1))     # content moves down 2, left 3
+    >>> imatch(im, shifted, 20, 20, 3, 5).xm
+    array([-3.,  2.,  1.])
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual: imatch.
+    """
+    from .._kernels import load
+
+    a = check_image(im1, "imatch", "im1", ndim=(2,))
+    b = check_image(im2, "imatch", "im2", ndim=(2,))
+    x = check_int(x, "imatch", "x")
+    y = check_int(y, "imatch", "y")
+    w2 = check_int(w2, "imatch", "w2", min=0)
+    xmin, xmax, ymin, ymax = _search(search)
+    if not (w2 <= x < a.shape[1] - w2 and w2 <= y < a.shape[0] - w2):
+        raise ValueError(f"imatch: the template window (half-width {w2}) at (x, y) = ({x}, {y}) "
+                         f"leaves im1 of shape {a.shape}")
+    r0, r1 = y + ymin - w2, y + ymax + w2
+    c0, c1 = x + xmin - w2, x + xmax + w2
+    if r0 < 0 or c0 < 0 or r1 >= b.shape[0] or c1 >= b.shape[1]:
+        raise ValueError(f"imatch: the searched windows cover rows {r0}..{r1} and columns "
+                         f"{c0}..{c1}, outside im2 of shape {b.shape}; reduce 'search' or 'w2'")
+    t = a[y - w2:y + w2 + 1, x - w2:x + w2 + 1].astype(np.float64)
+    region = b[r0:r1 + 1, c0:c1 + 1].astype(np.float64)
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(region))):
+        raise ValueError("imatch: the template or the search region contains NaN or infinite "
+                         "values")
+    t = np.ascontiguousarray(t - t.mean())
+    tss = float(np.sum(t * t))
+    if tss <= 1e-12 * max(float(np.sum(a[y - w2:y + w2 + 1, x - w2:x + w2 + 1] ** 2.0)), 1e-300):
+        tss = 0.0  # a constant template: no ZNCC anywhere
+    ny, nx = ymax - ymin + 1, xmax - xmin + 1
+    s = load("_match").zncc_search(t, tss, np.ascontiguousarray(region), np.int64(ny),
+                                   np.int64(nx))
+    np.clip(s, -1.0, 1.0, out=s)
+    k = int(np.argmax(s.T))  # first maximum with dx slowest, as Release 2's loops
+    j, i = divmod(k, ny)
+    xm = np.array([xmin + j, ymin + i, s[i, j]], dtype=np.float64)
+    return MatchResult(xm, s)
