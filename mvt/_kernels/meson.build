@@ -5,6 +5,9 @@
 kernels = [
   '_pnm',
   '_canny',
+  '_hough',
+  '_harris',
+  '_match',
 ]
 
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')
