@@ -16,7 +16,7 @@ function render({ model, el }) {
   video.autoplay = true;
   const canvas = document.createElement("canvas");
   let mediaStream = null;
-  let n = 0;
+  let n = model.get("_received") || 0; // frame numbers keep rising across views
   let inflight = false;
   let timer = null;
   let closed = false;

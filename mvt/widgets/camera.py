@@ -59,7 +59,7 @@ class CameraWidget(anywidget.AnyWidget):
         Whether frames are being streamed (a synced trait).
     """
 
-    _esm = asset("camera.js")
+    _esm = asset("_view.js", "camera.js")
     _css = asset("widgets.css")
 
     width = t.Int(320).tag(sync=True)

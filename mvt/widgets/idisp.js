@@ -1,7 +1,7 @@
 // mvt.widgets.IDisp: the manual's idisp browser. Buttons line, zoom, unzoom along the top;
 // the readout "(x, y) = value" (computed by Python from the clicked pixel) beside them.
 // Messages to Python: _click = [x, y, n] (n counts clicks, so the same pixel twice is two
-// changes), view = [left, top, right, bottom] (zoom, unzoom), line = [x0, y0, x1, y1].
+// changes), view = [left, top, right, bottom] (zoom, unzoom), _line = [x0, y0, x1, y1].
 
 function mvtProfileSvg(parent, profile) {
   parent.textContent = "";
@@ -107,7 +107,7 @@ function render({ model, el }) {
           Math.max(p0[1], p1[1]),
         ]);
       } else {
-        model.set("line", [p0[0], p0[1], p1[0], p1[1]]);
+        model.set("_line", [p0[0], p0[1], p1[0], p1[1]]);
       }
       model.save_changes();
     },

@@ -86,12 +86,12 @@ class IDisp(anywidget.AnyWidget):
         arr, clip_, n_ = _check_args(im, clip, n, "IDisp")
         width_ = 0 if width is None else check_int(width, "IDisp", "width", min=16)
         h, w = arr.shape[:2]
-        super().__init__(shape=[h, w], _png=_png(_render(arr, clip_, n_)),
-                         view=[0, 0, w - 1, h - 1], width=width_, title=title or "", **kwargs)
         self.image = arr
         self.xy: tuple[int, int] | None = None
         self.value: Any = None
         self.profile: Profile | None = None
+        super().__init__(shape=[h, w], _png=_png(_render(arr, clip_, n_)),
+                         view=[0, 0, w - 1, h - 1], width=width_, title=title or "", **kwargs)
 
     # --- actions (also what the browser's messages trigger) ---------------------------------
 
@@ -109,8 +109,7 @@ class IDisp(anywidget.AnyWidget):
 
     def unzoom(self) -> None:
         """Show the whole image."""
-        h, w = self.image.shape[:2]
-        self.view = [0, 0, w - 1, h - 1]
+        self.view = self._full_view()
 
     def line(self, x0: int, y0: int, x1: int, y1: int) -> Profile:
         """The intensity profile from ``(x0, y0)`` to ``(x1, y1)``; it is plotted under the
@@ -179,15 +178,20 @@ class IDisp(anywidget.AnyWidget):
             except (TypeError, ValueError) as e:
                 log.warning("IDisp: ignored a line message %r: %s", msg, e)
 
-    @t.validate("view")
-    def _valid_view(self, proposal: dict) -> list[int]:
-        if not hasattr(self, "image"):
-            return proposal["value"]
+    @t.observe("view")
+    def _on_view(self, change: dict) -> None:
+        # a view from the browser is clamped to the image and ordered; a malformed one undone
         try:
-            return _corners_view(proposal["value"], self.image.shape, "IDisp")
+            fixed = _corners_view(change["new"], self.image.shape, "IDisp")
         except ValueError:
-            log.warning("IDisp: ignored a view %r", proposal["value"])
-            return list(self.view)
+            log.warning("IDisp: ignored a view %r", change["new"])
+            fixed = change["old"] if len(change["old"]) == 4 else self._full_view()
+        if fixed != change["new"]:
+            self.view = fixed
+
+    def _full_view(self) -> list[int]:
+        h, w = self.image.shape[:2]
+        return [0, 0, w - 1, h - 1]
 
 
 class IRoi(anywidget.AnyWidget):
@@ -221,12 +225,12 @@ class IRoi(anywidget.AnyWidget):
         width_ = 0 if width is None else check_int(width, "IRoi", "width", min=16)
         h, w = arr.shape[:2]
         show = arr if arr.ndim == 2 or arr.shape[2] in (3, 4) else arr[..., 0]
-        super().__init__(shape=[h, w], _png=_png(_render(show)), width=width_,
-                         title=title or "", readout="drag a rubber band around the region",
-                         **kwargs)
         self.image = arr
         self.result: Roi | None = None
         self._callbacks: list[Callable[[Roi], Any]] = []
+        super().__init__(shape=[h, w], _png=_png(_render(show)), width=width_,
+                         title=title or "", readout="drag a rubber band around the region",
+                         **kwargs)
 
     def on_result(self, callback: Callable[[Roi], Any]) -> None:
         """Call ``callback(result)`` each time a region is selected."""
