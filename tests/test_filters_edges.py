@@ -167,7 +167,7 @@ def test_nms_kernel_hand_case(backend):
 def test_gaussian_derivative_units():
     ramp = np.tile(np.arange(20.0) * 2.5, (20, 1))
     gx, gy = canny._gradients(ramp, 1.7)
-    np.testing.assert_allclose(gx[5:15, 5:15], 2.5, atol=1e-12)
+    np.testing.assert_allclose(gx[7:13, 7:13], 2.5, atol=1e-12)   # w + 1 = 6 from the border
     np.testing.assert_allclose(gy, 0, atol=1e-12)
 
 

@@ -25,36 +25,34 @@ _CUTOFF = math.sqrt(2 * math.log(200.0))
 _EIGHT = np.ones((3, 3), dtype=bool)
 
 
-def _dgauss1d(sigma: float) -> tuple[np.ndarray, np.ndarray]:
-    """1-D Gaussian ``g`` (unit sum) and its derivative ``dg`` on ``x = -w..w``.
-
-    ``w = floor(sqrt(2 ln 200) sigma)`` (at least 1): the samples above 0.5 % of the peak, as
-    Release 2's icanny. ``dg`` is the sampled ``-x g(x) / sigma**2``, scaled so that convolving
-    it with a ramp of slope 1 gives exactly 1: gradients are in grey levels per pixel.
-    """
+def _gauss1d(sigma: float) -> np.ndarray:
+    """1-D Gaussian (unit sum) on ``x = -w..w``, ``w = floor(sqrt(2 ln 200) sigma)`` (at least 1):
+    the samples above 0.5 % of the peak, as Release 2's icanny."""
     w = max(1, math.floor(_CUTOFF * sigma))
     x = np.arange(-w, w + 1, dtype=np.float64)
     g = np.exp(-(x**2) / (2 * sigma**2))
-    g /= g.sum()
-    dg = -x * g
-    dg /= -np.sum(x * dg)
-    return g, dg
+    return g / g.sum()
 
 
 def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
-    """Derivative-of-Gaussian gradients ``(gx, gy)`` of a 2-D image, float64.
+    """Gradients ``(gx, gy)`` of a 2-D image smoothed with a Gaussian of ``sigma``, float64.
 
-    ``gx`` is positive where intensity increases to the right, ``gy`` where it increases
-    downward. Outside the image the border pixel is replicated, so the image edge itself is not
-    an edge. Arguments are not checked (internal helper of :func:`icanny`).
+    The smoothed image is differentiated with the Sobel kernels divided by 8, so a ramp of slope
+    1 gives exactly 1 (grey levels per pixel). ``gx`` is positive where intensity increases to
+    the right, ``gy`` where it increases downward. Outside the image the border pixel is
+    replicated, so the image edge itself is not an edge. Arguments are not checked (internal
+    helper of :func:`icanny`).
     """
-    g, dg = _dgauss1d(sigma)
+    g = _gauss1d(sigma)
     src = im.astype(np.float64) if im.dtype.kind == "b" else im
     opts = {"mode": "nearest"}
-    gx = ndimage.convolve1d(src, g, axis=0, output=np.float64, **opts)
-    ndimage.convolve1d(gx, dg, axis=1, output=gx, **opts)
-    gy = ndimage.convolve1d(src, dg, axis=0, output=np.float64, **opts)
-    ndimage.convolve1d(gy, g, axis=1, output=gy, **opts)
+    s = ndimage.convolve1d(src, g, axis=0, output=np.float64, **opts)
+    ndimage.convolve1d(s, g, axis=1, output=s, **opts)
+    smooth, diff = np.array([0.25, 0.5, 0.25]), np.array([0.5, 0.0, -0.5])
+    gx = ndimage.convolve1d(s, smooth, axis=0, **opts)
+    ndimage.convolve1d(gx, diff, axis=1, output=gx, **opts)
+    gy = ndimage.convolve1d(s, diff, axis=0, **opts)
+    ndimage.convolve1d(gy, smooth, axis=1, output=gy, **opts)
     return gx, gy
 
 
@@ -107,9 +105,11 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
 
     Notes
     -----
-    1. Gradients ``gx``, ``gy`` by separable derivative-of-Gaussian filters: a Gaussian of
-       ``sigma`` sampled at ``|x| <= floor(sqrt(2 ln 200) sigma)`` (the samples above 0.5 % of the
-       peak, Release 2's truncation) and its sampled derivative. The image border is replicated.
+    1. Smoothing with a Gaussian of ``sigma`` sampled at ``|x| <= floor(sqrt(2 ln 200) sigma)``
+       (the samples above 0.5 % of the peak, Release 2's truncation), then gradients ``gx``,
+       ``gy`` by the Sobel kernels divided by 8 (grey levels per pixel), all separable, with the
+       image border replicated. This is scikit-image's ``canny`` pipeline, so ``sigma`` means the
+       same in both.
     2. Non-maximum suppression along the gradient direction: a pixel is kept when its magnitude
        ``sqrt(gx**2 + gy**2)`` is not smaller than the magnitude one pixel up the gradient and
        larger than the one down it, both linearly interpolated between neighbours; this thins
