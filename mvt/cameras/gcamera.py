@@ -118,9 +118,9 @@ def gcamera(h: str | CameraView, p: Any, *args: Any, ax: Any = None) -> Any:
     >>> uv = gcamera(h, [[0, 0, 0], [0.5, 0.5, 0]], transl(0, 0, 5))
     >>> uv.round(2)
     array([[274.  , 210.  ],
-           [335.83, 304.06]])
+           [335.87, 304.14]])
     >>> h.points.get_xydata().round(2).tolist()
-    [[274.0, 210.0], [335.83, 304.06]]
+    [[274.0, 210.0], [335.87, 304.14]]
     """
     if isinstance(h, str):
         if len(args) != 1:

@@ -244,8 +244,10 @@ def camera(C: Any, p: Any, Tobj: Any = None, Tcam: Any = None) -> np.ndarray:
 def visjac_p(uv: Any, z: Any, cp: float | CameraParams | Any = None) -> np.ndarray:
     """Image Jacobian (interaction matrix) of point features.
 
-    Maps the camera's velocity ``[Tx, Ty, Tz, wx, wy, wz]`` (m/s and rad/s) to the velocity of the
-    point in the image plane, ``[du/dt, dv/dt] = J @ velocity``.
+    Maps the relative motion ``[Tx, Ty, Tz, wx, wy, wz]`` (m/s and rad/s) to the velocity of the
+    point in the image plane, ``[du/dt, dv/dt] = J @ velocity``. The sign convention is that of
+    Hutchinson, Hager and Corke (1996): the point moves relative to the camera frame as
+    ``dP/dt = T + w × P``, i.e. the camera itself moves with ``-T, -w``.
 
     Parameters
     ----------
@@ -284,9 +286,10 @@ def visjac_p(uv: Any, z: Any, cp: float | CameraParams | Any = None) -> np.ndarr
     The manual's example (visual motion dominated by rotation about x and y):
 
     >>> J = visjac_p([0, 0], 2, pulnix())
-    >>> (J / 1e11).round(4)
-    array([[-0.    ,  0.    , -0.0001,  5.8425, -7.6231, -0.0002],
-           [ 0.    , -0.    , -0.0001,  6.8129, -8.8892,  0.0003]])
+    >>> with np.printoptions(precision=4, suppress=True):
+    ...     print(J / 1e11)
+    [[-0.      0.     -0.0001  5.8425 -7.6231 -0.0002]
+     [ 0.     -0.     -0.0001  6.8129 -8.8892  0.0003]]
     """
     pts = check_points(uv, "visjac_p", "uv", ncols=2, min_rows=1)
     zz = np.asarray(z)
@@ -317,4 +320,4 @@ def visjac_p(uv: Any, z: Any, cp: float | CameraParams | Any = None) -> np.ndarr
     J = np.empty((2 * pts.shape[0], 6))
     J[0::2] = ax * row_u
     J[1::2] = ay * row_v
-    return J
+    return J + 0.0  # no negative zeros
