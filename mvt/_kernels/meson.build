@@ -8,6 +8,8 @@ kernels = [
   '_hough',
   '_harris',
   '_match',
+  '_morph',
+  '_rank',
 ]
 
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')

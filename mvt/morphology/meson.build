@@ -1,1 +1,2 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/morphology')
+py.install_sources(['__init__.py', '_window.py', 'morph.py', 'rank.py', 'stats.py', 'window.py'],
+                   subdir: 'mvt/morphology')

@@ -1,0 +1,324 @@
+"""Greyscale morphology: imorph, iopen, iclose.
+
+The minimum/maximum over a structuring element is computed by the kernel ``mvt._kernels._morph``
+(hot: a naive loop costs one comparison per element of the window per pixel). A full rectangle
+is separable: a horizontal pass then a vertical pass, each a van Herk/Gil-Werman running minimum
+(3 comparisons per pixel whatever the size). Any other shape (``kcircle``, a cross, an annulus)
+is decomposed into its horizontal runs: each padded row is reduced once per distinct run length,
+and each run then costs one comparison per pixel.
+
+References
+----------
+Machine Vision Toolbox Release 2 manual: imorph, iopen, iclose.
+M. van Herk, "A fast algorithm for local minimum and maximum filters on rectangular and
+octagonal kernels", Pattern Recognition Letters 13(7), 1992, pp. 517-521.
+J. Gil and M. Werman, "Computing 2-D min, median, and max filters", IEEE Trans. PAMI 15(5),
+1993, pp. 504-507.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._util import check_choice, check_image, check_int
+from ._window import SE, check_edge, check_no_nan, out_shape, pad, parse_se, per_plane
+
+__all__ = ["iclose", "imorph", "iopen"]
+
+# Working dtypes of the kernel, and how every other dtype maps onto one of them exactly.
+_KERNEL_DTYPES = {np.dtype(t) for t in (np.uint8, np.uint16, np.int32, np.int64, np.float32,
+                                          np.float64)}
+
+
+def _to_work(plane: np.ndarray) -> np.ndarray:
+    """An order-preserving exact copy of ``plane`` in a dtype the kernel exports."""
+    dt = plane.dtype
+    if dt in _KERNEL_DTYPES:
+        return plane
+    if dt.kind == "b":
+        return plane.view(np.uint8)
+    if dt == np.uint64:
+        return (plane ^ np.uint64(1 << 63)).view(np.int64)
+    if dt.kind == "f":
+        return plane.astype(np.float32)  # float16
+    return plane.astype(np.int64 if dt == np.uint32 else np.int32)
+
+
+def _from_work(work: np.ndarray, dt: np.dtype) -> np.ndarray:
+    if work.dtype == dt:
+        return work
+    if dt.kind == "b":
+        return work.view(np.bool_)
+    if dt == np.uint64:
+        return work.view(np.uint64) ^ np.uint64(1 << 63)
+    return work.astype(dt)
+
+
+def _reverse(work: np.ndarray) -> np.ndarray:
+    """An exact order-reversing map of a working array (its own inverse)."""
+    return -work if work.dtype.kind == "f" else ~work
+
+
+def _top(dt: np.dtype) -> Any:
+    return np.inf if dt.kind == "f" else np.iinfo(dt).max
+
+
+def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: str) -> np.ndarray:
+    """The windowed minimum of one 2-D working plane (outside pixels excluded for 'none')."""
+    from .._kernels import load
+
+    k = load("_morph", backend)
+    hout, wout = out_shape(work.shape, se, edge, func)
+    p = pad(work, se, edge, _top(work.dtype))
+    n, m = se.shape
+    if se.is_rectangle:
+        if m > 1:
+            rows = np.empty((p.shape[0], wout), work.dtype)
+            k.min_rows(p, m, rows)
+        else:
+            rows = p
+        if n > 1:
+            out = np.empty((hout, wout), work.dtype)
+            k.min_cols(rows, n, out)
+        else:
+            out = rows
+        return out.copy() if out is work else out  # a 1x1 element with 'trim'
+    out = np.full((hout, wout), _top(work.dtype), work.dtype)
+    k.min_runs(p, se.qruns, se.lengths, out)
+    if edge == "none" and not se.origin_on:
+        # A window may then miss the image entirely: refuse rather than invent a value.
+        check_not_empty(work.shape, se, func)
+    return out
+
+
+def check_not_empty(shape: tuple[int, int], se: SE, func: str) -> None:
+    """Raise ValueError if, with edge 'none', some output pixel's window misses the image."""
+    outside = pad(np.zeros(shape, np.uint8), se, "none", 1)  # 1 outside the image
+    empty = _min_plane(outside, se, "trim", None, func)
+    if empty.any():
+        y, x = np.argwhere(empty)[0]
+        raise ValueError(
+            f"{func}: with edge='none' the window of pixel (x={x}, y={y}) holds no image pixel "
+            f"(the structuring element's origin is off); use another edge mode or a "
+            f"structuring element whose origin element is on")
+
+
+def _minmax(im: np.ndarray, se: SE, op: str, edge: str, backend: str | None,
+            func: str) -> np.ndarray:
+    """'min' or 'max' of a validated image, keeping its dtype."""
+
+    def one(plane: np.ndarray) -> np.ndarray:
+        work = np.ascontiguousarray(_to_work(plane))
+        if op == "min":
+            return _from_work(_min_plane(work, se, edge, backend, func), plane.dtype)
+        res = _min_plane(np.ascontiguousarray(_reverse(work)), se, edge, backend, func)
+        return _from_work(_reverse(res), plane.dtype)
+
+    return per_plane(im, one)
+
+
+def _diff(mx: np.ndarray, mn: np.ndarray) -> np.ndarray:
+    """max - min without overflow: bool stays bool, signed integers become unsigned."""
+    dt = mx.dtype
+    if dt.kind == "b":
+        return mx & ~mn
+    if dt.kind == "i":
+        udt = np.dtype(f"u{dt.itemsize}")
+        return mx.view(udt) - mn.view(udt)  # modular difference = the true one, in [0, 2**bits)
+    return mx - mn
+
+
+def _imorph(im: Any, se: Any, op: str, edge: str = "border", backend: str | None = None,
+            func: str = "imorph") -> np.ndarray:
+    im = check_image(im, func)
+    s = parse_se(se, func)
+    op = check_choice(op, ("min", "max", "diff"), func, "op")
+    edge = check_edge(edge, func)
+    check_no_nan(im, func)
+    if op == "diff":
+        return _diff(_minmax(im, s, "max", edge, backend, func),
+                     _minmax(im, s, "min", edge, backend, func))
+    return _minmax(im, s, op, edge, backend, func)
+
+
+def imorph(im: Any, se: Any, op: str, edge: str = "border") -> np.ndarray:
+    """Greyscale morphology: minimum, maximum or their difference over a neighbourhood.
+
+    For every pixel the window is placed with its origin on the pixel and the output is the
+    minimum (``'min'``, erosion), the maximum (``'max'``, dilation) or ``max - min``
+    (``'diff'``, the morphological gradient) of the image pixels under the active elements of
+    ``se``.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        The image, any real dtype (bool, integer, float); each plane is processed on its own.
+        NaN is refused (its order is undefined); infinities are fine.
+    se : (n, m) array_like
+        Structuring element: the elements ``> 0`` are the window (``ones((n, m))``,
+        ``kcircle(r)``). It is used as a correlation mask, as in Release 2: it is not reflected.
+        The origin is element ``(n // 2, m // 2)``, the centre for odd sizes (the lower/right
+        middle element for even sizes).
+    op : {'min', 'max', 'diff'}
+        The operation.
+    edge : {'border', 'none', 'trim', 'wrap'}, default 'border'
+        What lies beyond the image: ``'border'`` replicates the edge pixels; ``'none'`` leaves
+        those window elements out (a window that would hold no pixel at all, possible only when
+        the origin element of ``se`` is off, is an error); ``'trim'`` computes only the pixels
+        whose window lies inside the image, so the result is ``(H - n + 1, W - m + 1)``;
+        ``'wrap'`` repeats the image periodically.
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``im`` (smaller for ``'trim'``). ``'min'`` and ``'max'`` keep the dtype of
+        ``im``; ``'diff'`` too, except that a signed integer image gives the unsigned integer of
+        the same size (``int8`` gives ``uint8``), which always holds ``max - min``; for bool,
+        ``'diff'`` is ``max and not min``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For an argument of the wrong kind or value (the message names it).
+
+    Notes
+    -----
+    Release 2 used the last edge mode given in the MATLAB session when ``edge`` was omitted and,
+    for ``'none'``, stopped at the first outside element; see ``docs/differences-from-r2.md``.
+    With ``'border'``, erosion and dilation equal ``scipy.ndimage.grey_erosion`` and
+    ``grey_dilation`` (mode ``'nearest'``) of a symmetric footprint, and ``cv2.erode`` /
+    ``cv2.dilate`` with ``BORDER_REPLICATE``.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, imorph.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> im = np.zeros((5, 5), np.uint8); im[2, 2] = 9
+    >>> imorph(im, np.ones((3, 3)), 'max')[1:4, 1:4]
+    array([[9, 9, 9],
+           [9, 9, 9],
+           [9, 9, 9]], dtype=uint8)
+    >>> imorph(im, np.ones((3, 3)), 'min').max()
+    np.uint8(0)
+    >>> imorph(np.arange(5.0)[None, :], np.ones((1, 3)), 'diff')
+    array([[1., 2., 2., 2., 1.]])
+    >>> imorph(im, np.ones((3, 3)), 'max', 'trim').shape
+    (3, 3)
+    """
+    return _imorph(im, se, op, edge)
+
+
+def _open_close(im: Any, se: Any, n: Any, edge: str, first: str, func: str,
+                backend: str | None = None) -> np.ndarray:
+    im = check_image(im, func)
+    s = parse_se(np.ones((3, 3)) if se is None else se, func)
+    n = check_int(n, func, "N", min=1)
+    edge = check_edge(edge, func)
+    check_no_nan(im, func)
+    second = "max" if first == "min" else "min"
+    out = im
+    for _ in range(n):
+        out = _minmax(out, s, first, edge, backend, func)
+    # The second half uses the element reflected through its origin, so that the result is a
+    # true opening (closing): idempotent, and below (above) the image. For a symmetric element
+    # such as ones((3, 3)) or kcircle(r) this is the element itself.
+    r = s.reflected()
+    for _ in range(n):
+        out = _minmax(out, r, second, edge, backend, func)
+    return out
+
+
+def iopen(im: Any, se: Any = None, N: int = 1, *, edge: str = "border") -> np.ndarray:
+    """Greyscale morphological opening: ``N`` erosions followed by ``N`` dilations.
+
+    Opening removes bright detail smaller than the structuring element (thin bridges between
+    blobs, isolated bright pixels) and leaves larger shapes unchanged in size and shape.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        The image, any real dtype; NaN is refused.
+    se : (n, m) array_like, default ``ones((3, 3))``
+        Structuring element (elements ``> 0``), origin at ``(n // 2, m // 2)`` as in
+        :func:`imorph`.
+    N : int, default 1
+        Number of erosions, and then of dilations.
+    edge : {'border', 'none', 'trim', 'wrap'}, default 'border'
+        Edge mode of every step (see :func:`imorph`); with ``'trim'`` each step shrinks the image.
+
+    Returns
+    -------
+    ndarray
+        Same shape and dtype as ``im`` (smaller for ``'trim'``).
+
+    Notes
+    -----
+    The dilations use ``se`` reflected through its origin, which makes the result a true
+    opening (the same as ``scipy.ndimage.grey_opening`` and ``cv2.morphologyEx(MORPH_OPEN)``);
+    for the usual symmetric elements this is exactly Release 2's "imorph 'min' then 'max'".
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, iopen.
+
+    Examples
+    --------
+    Two discs joined by a thin bridge come apart:
+
+    >>> import numpy as np
+    >>> im = np.zeros((9, 15), np.uint8)
+    >>> im[2:7, 1:6] = im[2:7, 9:14] = 1; im[4, 6:9] = 1
+    >>> int(iopen(im, np.ones((3, 3)))[4, 7])
+    0
+    >>> bool((iopen(im, np.ones((3, 3)))[2:7, 1:6] == 1).all())
+    True
+    """
+    return _open_close(im, se, N, edge, "min", "iopen")
+
+
+def iclose(im: Any, se: Any = None, N: int = 1, *, edge: str = "border") -> np.ndarray:
+    """Greyscale morphological closing: ``N`` dilations followed by ``N`` erosions.
+
+    Closing fills dark detail smaller than the structuring element: holes and gaps in a
+    segmentation, thin dark cracks.
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        The image, any real dtype; NaN is refused.
+    se : (n, m) array_like, default ``ones((3, 3))``
+        Structuring element (elements ``> 0``), origin at ``(n // 2, m // 2)``.
+    N : int, default 1
+        Number of dilations, and then of erosions.
+    edge : {'border', 'none', 'trim', 'wrap'}, default 'border'
+        Edge mode of every step (see :func:`imorph`).
+
+    Returns
+    -------
+    ndarray
+        Same shape and dtype as ``im`` (smaller for ``'trim'``).
+
+    Notes
+    -----
+    The erosions use ``se`` reflected through its origin (a true closing, as
+    ``scipy.ndimage.grey_closing``); the same as Release 2 for symmetric elements.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, iclose.
+
+    Examples
+    --------
+    A one-pixel hole in a square is filled:
+
+    >>> import numpy as np
+    >>> im = np.zeros((7, 7), np.uint8); im[1:6, 1:6] = 1; im[3, 3] = 0
+    >>> int(iclose(im, np.ones((3, 3)))[3, 3])
+    1
+    """
+    return _open_close(im, se, N, edge, "max", "iclose")

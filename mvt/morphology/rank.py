@@ -1,0 +1,143 @@
+"""Rank filter: irank.
+
+The kernel ``mvt._kernels._rank`` keeps the histogram of the window and updates it as the window
+slides along a row (2 updates per horizontal run of the structuring element and pixel), then
+moves a pointer to the requested rank from where it was at the previous pixel. uint8 and uint16
+images are histogrammed by value; any other image (signed integers, floats) is first replaced by
+the indices of its sorted distinct values (``numpy.unique``), ranked exactly the same way, and
+mapped back, so every result is one of the input pixel values.
+
+References
+----------
+Machine Vision Toolbox Release 2 manual: irank.
+T. S. Huang, G. J. Yang and G. Y. Tang, "A fast two-dimensional median filtering algorithm",
+IEEE Trans. ASSP 27(1), 1979, pp. 13-18.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .._util import check_image, check_int, log
+from ._window import SE, check_edge, check_no_nan, out_shape, pad, parse_se, per_plane
+
+__all__ = ["irank"]
+
+
+def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str | None,
+                func: str) -> np.ndarray:
+    """The order-th smallest value (1-based) over the window of one 2-D plane."""
+    from .._kernels import load
+
+    k = load("_rank", backend)
+    hout, wout = out_shape(plane.shape, se, edge, func)
+    dt = plane.dtype
+    values = None  # the sorted distinct values when ranking indices
+    if dt.kind == "b":
+        work, nbins = plane.view(np.uint8), 256
+    elif dt == np.uint8 or dt == np.uint16:
+        work, nbins = plane, 256 if dt == np.uint8 else 65536
+    else:
+        values, inverse = np.unique(plane, return_inverse=True)
+        work, nbins = inverse.reshape(plane.shape).astype(np.int32), max(int(values.size), 1)
+    sentinel = -1
+    if edge == "none" and work.dtype != np.int32:
+        work = work.astype(np.int32)  # room for the sentinel that marks outside samples
+    p = pad(work, se, edge, sentinel)
+    shift = max(4, (int(nbins - 1).bit_length() + 1) // 2)
+    out = np.empty((hout, wout), p.dtype)
+    empty = k.rank_runs(p, se.runs, nbins, shift, order, se.total, sentinel, out)
+    if empty:
+        from .morph import check_not_empty
+
+        check_not_empty(plane.shape, se, func)
+    if values is not None:
+        return values[out]
+    return out.astype(np.uint8).view(np.bool_) if dt.kind == "b" else out.astype(dt, copy=False)
+
+
+def _irank(im: Any, order: Any, se: Any, nbins: Any = 256, edge: Any = "border",
+           backend: str | None = None) -> np.ndarray:
+    func = "irank"
+    im = check_image(im, func)
+    s = parse_se(se, func)
+    if isinstance(nbins, str):  # irank(I, order, se, edge), as the manual allows
+        nbins, edge = 256, nbins
+    check_int(nbins, func, "nbins", min=1)
+    edge = check_edge(edge, func)
+    order = check_int(order, func, "order", min=1)
+    if order > s.total:
+        raise ValueError(f"{func}: argument 'order' must be <= {s.total}, the number of "
+                         f"elements > 0 in 'se', got {order}")
+    check_no_nan(im, func)
+    if im.size:
+        log.debug("irank: image pixel values: %f to %f", float(np.min(im)), float(np.max(im)))
+    log.debug("irank: %d non-zero mask elements", s.total)
+    return per_plane(im, lambda plane: _rank_plane(plane, s, order, edge, backend, func))
+
+
+def irank(im: Any, order: int, se: Any, nbins: int | str = 256,
+          edge: str = "border") -> np.ndarray:
+    """Rank filter: the ``order``-th smallest pixel value over a neighbourhood.
+
+    For every pixel the values under the active elements of ``se`` are ranked, 1 being the
+    lowest, and the ``order``-th becomes the output pixel. With ``N`` active elements, order 1
+    is the minimum, ``N`` the maximum and ``(N + 1) // 2`` the median (for odd ``N``).
+
+    Parameters
+    ----------
+    im : (H, W) or (H, W, P) array_like
+        The image, any real dtype; each plane is processed on its own. NaN is refused.
+    order : int
+        Rank, ``1 <= order <= N`` where ``N`` is the number of elements ``> 0`` in ``se``.
+    se : (n, m) array_like
+        The neighbourhood: elements ``> 0`` (``ones((5, 5))``, ``kcircle(r)``), origin at
+        ``(n // 2, m // 2)`` as in :func:`imorph`.
+    nbins : int, default 256
+        Kept for compatibility with Release 2, where values were binned into ``nbins`` bins and
+        the result was a bin edge. The result here is exact for every dtype, so ``nbins`` (a
+        positive integer) has no effect. As in the manual, a string in this position is taken as
+        ``edge``: ``irank(im, 12, se, 'wrap')``.
+    edge : {'border', 'none', 'trim', 'wrap'}, default 'border'
+        Edge mode, as in :func:`imorph`. With ``'none'`` a window of ``c < N`` image pixels uses
+        the rank ``1 + round((order - 1) * (c - 1) / (N - 1))``, so the minimum, the median and
+        the maximum keep their meaning.
+
+    Returns
+    -------
+    ndarray
+        Same shape (smaller for ``'trim'``) and dtype as ``im``; every value is a pixel value of
+        the image.
+
+    Notes
+    -----
+    Release 2 ranked the other way round (its order 1 was the maximum, contradicting its
+    manual), and returned the upper edge of a histogram bin, which for images in [0, 1] was
+    nearly always the same value. mvt follows the manual and returns exact ranks
+    (``docs/differences-from-r2.md``). The manual's diagnostic lines ("image pixel values:
+    min to max", "N non-zero mask elements") go to ``logging.getLogger("mvt")`` at DEBUG level.
+
+    References
+    ----------
+    Machine Vision Toolbox Release 2 manual, irank.
+
+    Examples
+    --------
+    The manual's example, order 12 of a 5x5 window (the median is order 13):
+
+    >>> import mvt
+    >>> from mvt._data import data_path
+    >>> lena = mvt.loadpgm(data_path("camera.pgm"))
+    >>> ri = irank(lena, 12, np.ones((5, 5)))
+    >>> ri.shape, ri.dtype
+    ((512, 512), dtype('uint8'))
+
+    Salt noise disappears under a 3x3 median:
+
+    >>> im = np.full((5, 5), 10, np.uint8); im[2, 2] = 255
+    >>> int(irank(im, 5, np.ones((3, 3)))[2, 2])
+    10
+    """
+    return _irank(im, order, se, nbins, edge)
