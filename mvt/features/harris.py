@@ -34,7 +34,7 @@ class HarrisParams:
     k : float, default 0.04
         The Harris constant in ``C = Ix2 Iy2 - Ixy**2 - k (Ix2 + Iy2)**2``.
     cmin : float, default 0
-        Corners weaker than this are not reported.
+        Corners weaker than this are not reported (``-inf``: no absolute threshold).
     cMinThresh : float, default 0.01
         Corners weaker than ``cMinThresh`` times the strongest one (per tile) are not reported.
     deriv : 2-D array_like, default ``[[-1, 0, 1]] * 3 / 3``
@@ -93,7 +93,7 @@ def _params(params: HarrisParams | None, kw: dict[str, Any]) -> HarrisParams:
                         f"valid names are {', '.join(sorted(names))}")
     p = dataclasses.replace(params, **kw)
     check_real(p.k, f, "k")
-    check_real(p.cmin, f, "cmin")
+    check_real(p.cmin, f, "cmin", finite=False)
     check_real(p.cMinThresh, f, "cMinThresh", nonnegative=True)
     check_real(p.sigma, f, "sigma", nonnegative=True)
     check_int(p.edgegap, f, "edgegap", min=0)
