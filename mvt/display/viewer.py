@@ -37,7 +37,7 @@ if hasattr(os, "fork") and os.fork():
 linger, path, argv = float(sys.argv[1]), sys.argv[2], sys.argv[3:]
 start = time.monotonic()
 try:
-    subprocess.run(argv, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+    subprocess.run(argv + [path], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL, check=False)
 except OSError:
     pass
