@@ -47,7 +47,8 @@ class TrainSegWidget(anywidget.AnyWidget):
     pixels : list of [x, y]
         The clicked pixels, in order (a synced trait).
     map : (256, 256) ndarray
-        The map for :func:`mvt.colorseg` (rows ``g``, columns ``r``): exactly
+        The map for :func:`mvt.colorseg` (rows ``g``, columns ``r``), built by the
+        segmentation chapter's core ``mvt.segmentation.colour.rgmap_add``: exactly
         ``mvt.trainseg(rgb, pixels)``; all zero before the first click.
     done : bool
         ``True`` once finished.
@@ -119,10 +120,12 @@ class TrainSegWidget(anywidget.AnyWidget):
 
     @t.observe("pixels")
     def _on_pixels(self, change: dict) -> None:
-        from ..segmentation import trainseg
+        # rebuilt from all pixels (so that undo is exact) with the segmentation chapter's core
+        from ..segmentation.colour import rgmap_add
 
         pts = np.asarray(change["new"], dtype=np.float64).reshape(-1, 2)
-        self.map = trainseg(self.image, pts) if len(pts) else np.zeros((256, 256))
+        fresh = np.zeros((256, 256))
+        self.map = rgmap_add(fresh, self.image, pts) if len(pts) else fresh
         self._map_png = _png(_map_picture(self.map))
 
     # --- messages from the browser ----------------------------------------------------------

@@ -195,9 +195,6 @@ def test_interactive_notebook_in_lab(page, lab):
     path = NOTEBOOKS / "09-interactive.ipynb"
     if not path.exists():
         pytest.fail("notebooks/09-interactive.ipynb is missing")
-    for data in Path(NOTEBOOKS.parent / "data").glob("*"):
-        (lab.root / "data").mkdir(exist_ok=True)
-        shutil.copy(data, lab.root / "data" / data.name)
     run_notebook(page, lab, "09-interactive.ipynb", source=path)
     box = shown(page, ".mvt-idisp .mvt-canvas")
     page.wait_for_function("() => window.mvtPanel.content.widgets.every("
@@ -211,8 +208,10 @@ def test_interactive_notebook_in_lab(page, lab):
         assert page.locator(f".{cls}").count() >= 1, cls
     # click the middle of the first image: the readout is the kernel's own value there
     page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
-    page.wait_for_function("() => /^\\(\\d+, \\d+\\) = /.test(document.querySelector("
-                           "'.mvt-idisp .mvt-readout').textContent)", timeout=20000)
+    # (the notebook itself clicked (100, 50) from code; wait for the readout of this click)
+    page.wait_for_function("() => { const t = document.querySelector('.mvt-idisp .mvt-readout')"
+                           ".textContent; return /^\\(\\d+, \\d+\\) = /.test(t) &&"
+                           " !t.startsWith('(100, 50)'); }", timeout=20000)
     text = page.locator(".mvt-idisp .mvt-readout").first.inner_text()
     # the notebook's first widget is `view = mvt.idisp(lena)`
     expected = kernel(page, "from mvt.display.show import _readout\n"
