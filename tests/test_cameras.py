@@ -11,8 +11,22 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import mvt
-from mvt import (CameraParams, camcald, camcalp, camcalp_c, camcalt, camera, gcamera, invcamcal,
-                 pulnix, transl, trotx, troty, trotz, visjac_p)
+from mvt import (
+    CameraParams,
+    camcald,
+    camcalp,
+    camcalp_c,
+    camcalt,
+    camera,
+    gcamera,
+    invcamcal,
+    pulnix,
+    transl,
+    trotx,
+    troty,
+    trotz,
+    visjac_p,
+)
 
 # ---------------------------------------------------------------------------------------------
 # the manual's examples
@@ -72,7 +86,7 @@ def test_camera_fmtest_values_are_one_scene():
     Tcam = transl(1, 1, 0) @ trotx(0.5)
     P1 = C @ transl(0, 0, 4)
     P2 = C @ np.linalg.inv(Tcam) @ transl(0, 0, 4)
-    pts = np.array([_triangulate(P1, P2, a, b) for a, b in zip(uv0, uvf)])
+    pts = np.array([_triangulate(P1, P2, a, b) for a, b in zip(uv0, uvf, strict=True)])
     assert np.all(pts > -1e-3) and np.all(pts < 1 + 1e-3)
     np.testing.assert_allclose(camera(C, pts, transl(0, 0, 4)), uv0, atol=2e-4)
     np.testing.assert_allclose(camera(C, pts, transl(0, 0, 4), Tcam), uvf, atol=2e-4)

@@ -195,9 +195,9 @@ def invcamcal(C: Any) -> InvcamcalResult:
     -----
     With ``r = ±1/|c3|`` (``ci`` the first three elements of row ``i``), ``u0 = r²·c1·c3``,
     ``v0 = r²·c2·c3``, ``k1 = sqrt(r²·c1·c1 - u0²)``, ``k2 = sqrt(r²·c2·c2 - v0²)`` and the rows of
-    the rotation are ``r·c3``, ``(r·c1 - u0·r·c3)/k1``, ``(r·c2 - v0·r·c3)/k2``. The sign of ``r`` is
-    that of ``det(C[:, :3])``, which makes the rotation proper with positive ``k1, k2``; Release 2
-    always took ``r > 0`` and its sign correction could never fire.
+    the rotation are ``r·c3``, ``(r·c1 - u0·r·c3)/k1``, ``(r·c2 - v0·r·c3)/k2``. The sign of
+    ``r`` is that of ``det(C[:, :3])``, which makes the rotation proper with positive ``k1, k2``;
+    Release 2 always took ``r > 0`` and its sign correction could never fire.
 
     References
     ----------

@@ -43,7 +43,8 @@ def check_transform(T: Any, func: str, name: str) -> np.ndarray:
 def _vector3(v: Any, func: str, name: str) -> np.ndarray:
     arr = check_points(v, func, name, ncols=3)
     if arr.shape[0] != 1:
-        raise ValueError(f"{func}: argument {name!r} must be a 3-vector, got {describe(np.asarray(v))}")
+        raise ValueError(f"{func}: argument {name!r} must be a 3-vector, "
+                         f"got {describe(np.asarray(v))}")
     return arr[0]
 
 
@@ -294,7 +295,8 @@ def visjac_p(uv: Any, z: Any, cp: float | CameraParams | Any = None) -> np.ndarr
     pts = check_points(uv, "visjac_p", "uv", ncols=2, min_rows=1)
     zz = np.asarray(z)
     if zz.dtype.kind not in "biuf":
-        raise TypeError(f"visjac_p: argument 'z' must be a real number or vector, got {describe(z)}")
+        raise TypeError(f"visjac_p: argument 'z' must be a real number or vector, "
+                        f"got {describe(z)}")
     zz = np.broadcast_to(zz.astype(np.float64).reshape(-1), (pts.shape[0],)) if zz.size == 1 \
         else zz.astype(np.float64).reshape(-1)
     if zz.shape[0] != pts.shape[0]:

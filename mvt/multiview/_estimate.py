@@ -85,16 +85,16 @@ def scale_unit33(M: np.ndarray) -> np.ndarray:
     return M if M.flat[np.argmax(np.abs(M))] > 0 else -M
 
 
-def check_how(how: Any, func: str, allow_ransac: bool = True) -> str:
+def check_how(how: Any, func: str, allow_ransac: bool = True, name: str = "how") -> str:
     from .._util import check_choice
 
-    return check_choice(how, METHODS + (("ransac",) if allow_ransac else ()), func, "how")
+    return check_choice(how, METHODS + (("ransac",) if allow_ransac else ()), func, name)
 
 
 def ransac_args(func: str, iter: Any, thresh: Any, how2: Any) -> tuple[int, float, str]:
     n = check_int(iter, func, "iter", min=1)
     th = check_real(thresh, func, "thresh", positive=True)
-    h2 = check_how(how2, func, allow_ransac=False)
+    h2 = check_how(how2, func, allow_ransac=False, name="how2")
     return n, th, h2
 
 
@@ -140,9 +140,11 @@ def ransac(
             elif w > 0:
                 denom = np.log1p(-w ** sample_size)
                 needed = int(np.ceil(np.log(1e-3) / denom)) if denom < 0 else iterations
-    if best is None or best_count < sample_size:
-        raise ValueError(f"{func}: RANSAC found no consensus of at least {sample_size} points "
-                         f"within thresh={thresh} (try a larger threshold or more iterations)")
+    # a sample always agrees with itself: a consensus needs at least one more point
+    if best is None or best_count < min(sample_size + 1, n):
+        raise ValueError(f"{func}: RANSAC found no consensus larger than a {sample_size}-point "
+                         f"sample within thresh={thresh} (try a larger threshold or more "
+                         "iterations)")
     inliers = best
     for _ in range(10):  # refit on the consensus set until it is stable
         model = fit(np.flatnonzero(inliers))

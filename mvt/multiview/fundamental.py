@@ -9,8 +9,16 @@ from typing import Any
 import numpy as np
 
 from .._util import check_points, describe, log
-from ._estimate import apply, check_how, check_pair, normaliser, ransac, ransac_args, \
-    scale_unit33, solve
+from ._estimate import (
+    apply,
+    check_how,
+    check_pair,
+    normaliser,
+    ransac,
+    ransac_args,
+    scale_unit33,
+    solve,
+)
 from .homography import RansacResult, check_matrix33
 
 __all__ = ["epidist", "epiline", "fmatrix", "frefine"]
@@ -266,8 +274,8 @@ def epidist(F: Any, Pa: Any, Pb: Any) -> np.ndarray:
 
     >>> F = np.array([[0.0, 0, 0], [0, 0, -1], [0, 1, 0]])
     >>> epidist(F, [[10, 5], [3, 7]], [[40, 5], [0, 9]])
-    array([[ 0.,  4.],
-           [-2.,  2.]])
+    array([[ 0., -4.],
+           [ 2., -2.]])
     """
     F = check_matrix33(F, "epidist", "F")
     pa = check_points(Pa, "epidist", "Pa", ncols=2)

@@ -9,8 +9,16 @@ import numpy as np
 
 from .._records import RecordArray
 from .._util import check_points, describe
-from ._estimate import apply, check_how, check_pair, normaliser, ransac, ransac_args, \
-    scale_unit33, solve
+from ._estimate import (
+    apply,
+    check_how,
+    check_pair,
+    normaliser,
+    ransac,
+    ransac_args,
+    scale_unit33,
+    solve,
+)
 
 __all__ = ["RansacResult", "homography", "homtrans", "invhomog", "check_matrix33"]
 
@@ -132,10 +140,10 @@ def homography(
     >>> uv0 = camera(C, points, transl(0, 0, 8))
     >>> uvf = camera(C, points, transl(0, 0, 8), transl(2, 1, 0) @ trotx(0.5))
     >>> H = homography(uv0, uvf)
-    >>> H.round(4) + 0.0
-    array([[   0.9573,   -0.1338, -136.3047],
-           [   0.    ,    0.7376,  366.5758],
-           [   0.    ,   -0.0005,    1.    ]])
+    >>> manual = [[0.9573, -0.1338, -136.3047], [-0.0000, 0.7376, 366.5758],
+    ...           [-0.0000, -0.0005, 1.0000]]
+    >>> bool(np.allclose(H, manual, atol=0.5e-4))
+    True
     >>> bool(np.abs(homtrans(H, uv0) - uvf).max() < 1e-9)
     True
     """
@@ -249,11 +257,17 @@ def invhomog(H: Any, m: Any = None) -> RecordArray:
 
     Examples
     --------
+    A camera that rotates and moves, seeing the plane z = 2 (``d = 2``):
+
     >>> R = trotx(0.1)[:3, :3]; t = np.array([0.2, 0.0, 0.1]); n = np.array([0.0, 0.0, 1.0])
-    >>> s = invhomog(R + np.outer(t, n) / 2.0)      # plane z = 2
+    >>> s = invhomog(R + np.outer(t, n) / 2.0)
     >>> len(s)
     8
-    >>> any(np.allclose(r.R, R) and np.allclose(r.n, n) and np.isclose(r.d, 2) for r in s)
+
+    The true motion is one of them; ``t`` and ``d`` are known only up to a common scale:
+
+    >>> any(np.allclose(r.R, R) and np.allclose(r.n, n) and np.allclose(r.t / r.d, t / 2)
+    ...     for r in s)
     True
     """
     A = check_matrix33(H, "invhomog", "H")
