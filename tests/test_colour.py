@@ -476,3 +476,23 @@ def test_solar_spectrum_choice_errors():
     with pytest.raises(TypeError, match="solar: argument 'spectrum'"):
         mvt.solar(500e-9, 3)
     assert mvt.solar(500e-9, "GLOBAL") == mvt.solar(500e-9)
+
+
+# -- the rgb2xyz kernel ---------------------------------------------------------------------
+def test_rgb2xyz_kernel_backends_agree_with_each_other_and_numpy(backend):
+    from mvt.colour.rgb import RGB709_TO_XYZ, _apply
+
+    rng = np.random.default_rng(3)
+    for shape in [(3,), (1, 3), (5, 3), (4, 6, 3), (0, 3)]:
+        rgb = rng.random(shape) * 4 - 1
+        got = _apply(rgb, RGB709_TO_XYZ, backend)
+        assert got.shape == rgb.shape and got.dtype == np.float64
+        np.testing.assert_array_equal(got, _apply(rgb, RGB709_TO_XYZ, "python"))
+        np.testing.assert_allclose(got, rgb @ RGB709_TO_XYZ.T, rtol=1e-15, atol=1e-15)
+    # a non-contiguous view is read correctly and left untouched
+    image = rng.random((6, 8, 3))
+    view = image[::2, ::-3]
+    before = view.copy()
+    np.testing.assert_allclose(_apply(view, RGB709_TO_XYZ, backend), before @ RGB709_TO_XYZ.T,
+                               rtol=1e-15, atol=1e-15)
+    np.testing.assert_array_equal(view, before)

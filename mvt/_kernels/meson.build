@@ -10,6 +10,7 @@ kernels = [
   '_match',
   '_morph',
   '_rank',
+  '_colour',
 ]
 
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')

@@ -56,6 +56,20 @@ def _as_real(x: Any, name: str) -> np.ndarray:
     return arr.astype(np.float64)
 
 
+def _apply(rgb: np.ndarray, m: np.ndarray, backend: str | None = None) -> np.ndarray:
+    """``rgb @ m.T`` over the last axis of a float64 ``(..., 3)`` array.
+
+    The readable reference is that one line of NumPy; on an image it is a batch of tiny matrix
+    products, so the work is one pass of the ``_colour`` kernel over the pixels instead (the
+    same three products and two sums per element, in the same order).
+    """
+    from .._kernels import load
+
+    rows = np.ascontiguousarray(rgb, dtype=np.float64).reshape(-1, 3)
+    out = load("_colour", backend).apply3x3(rows, np.ascontiguousarray(m, dtype=np.float64))
+    return out.reshape(rgb.shape)
+
+
 def rgb2xyz(r: Any, g: Any = None, b: Any = None, *, split: bool = False) -> Any:
     """Convert linear RGB (BT.709/sRGB primaries, D65 white) to CIE 1931 XYZ.
 
@@ -126,7 +140,7 @@ def rgb2xyz(r: Any, g: Any = None, b: Any = None, *, split: bool = False) -> Any
         except ValueError:
             raise ValueError(f"rgb2xyz: arguments 'r', 'g', 'b' must broadcast, got shapes "
                              f"{', '.join(str(c.shape) for c in comps)}") from None
-    xyz = rgb @ RGB709_TO_XYZ.T
+    xyz = _apply(rgb, RGB709_TO_XYZ)
     if split:
         return XYZ(xyz[..., 0], xyz[..., 1], xyz[..., 2])
     return xyz
