@@ -196,7 +196,7 @@ def test_interactive_notebook_in_lab(page, lab):
     if not path.exists():
         pytest.fail("notebooks/09-interactive.ipynb is missing")
     run_notebook(page, lab, "09-interactive.ipynb", source=path)
-    box = shown(page, ".mvt-idisp .mvt-canvas")
+    shown(page, ".mvt-idisp .mvt-canvas")
     page.wait_for_function("() => window.mvtPanel.content.widgets.every("
                            "(c) => c.model.type !== 'code' || c.model.executionCount !== null)",
                            timeout=90000)
@@ -206,6 +206,7 @@ def test_interactive_notebook_in_lab(page, lab):
     assert errors == []
     for cls in ("mvt-idisp", "mvt-iroi", "mvt-trainseg", "mvt-camera"):
         assert page.locator(f".{cls}").count() >= 1, cls
+    box = shown(page, ".mvt-idisp .mvt-canvas")  # measured once every output is in place
     # click the middle of the first image: the readout is the kernel's own value there
     page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
     # (the notebook itself clicked (100, 50) from code; wait for the readout of this click)
