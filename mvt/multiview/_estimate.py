@@ -48,11 +48,13 @@ def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
     """The solution ``h`` (9,) of ``A @ h ≈ 0`` by one of Release 2's methods.
 
     'eig': the eigenvector of ``AᵀA`` with the smallest eigenvalue (computed as the last right
-    singular vector of ``A``). 'lsq', 'svd', 'pinv': one element of ``h`` is fixed to 1 (the
-    element (3, 3) of the matrix, as in Release 2, unless it is close to 0 for these data, when
-    the largest element is fixed instead) and the other 8 are the least-squares solution of the
-    inhomogeneous system, by ``numpy.linalg.lstsq``, the SVD pseudo-inverse, or the normal
-    equations ``inv(AᵀA) Aᵀ b``.
+    singular vector of ``A``). 'lsq', 'svd', 'pinv': one element of ``h`` is fixed to 1 and the
+    other 8 are the least-squares solution of the inhomogeneous system, by
+    ``numpy.linalg.lstsq``, the SVD pseudo-inverse, or the normal equations ``inv(AᵀA) Aᵀ b``.
+    Release 2 fixed element (3, 3) in pixel coordinates, where it is normally the largest; in
+    the conditioned coordinates used here the fixed element is the largest one of the 'eig'
+    solution, which keeps the problem well posed (an element near 0, such as ``F[2, 2]`` of a
+    rectified stereo pair, cannot be fixed to 1).
     """
     _, s, Vt = np.linalg.svd(A, full_matrices=True)
     if A.shape[0] < 8 or s[7] <= 1e-12 * s[0]:
@@ -61,7 +63,7 @@ def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
     h = Vt[-1]
     if how == "eig":
         return h
-    k = 8 if abs(h[8]) > 1e-3 * np.abs(h).max() else int(np.argmax(np.abs(h)))
+    k = int(np.argmax(np.abs(h)))
     cols = [j for j in range(9) if j != k]
     M, b = A[:, cols], -A[:, k]
     if how == "lsq":

@@ -72,10 +72,10 @@ def fmatrix(
     Pa, Pb : (N, 2) array_like
         Corresponding points ``[x, y]`` (pixels) in the first and second image, N >= 8.
     how : {'lsq', 'svd', 'pinv', 'eig', 'ransac'}, default 'lsq'
-        Method: as for :func:`homography`. 'lsq', 'svd' and 'pinv' fix ``F[2, 2] = 1`` and solve
-        for the 8 other elements by least squares (``lstsq``, the SVD pseudo-inverse, the normal
-        equations); 'eig' takes all 9 as the eigenvector of ``AᵀA`` with the smallest eigenvalue
-        (the normalised 8-point algorithm); 'ransac' rejects outliers.
+        Method: as for :func:`homography`. 'lsq', 'svd' and 'pinv' fix one element of ``F`` to 1
+        and solve for the 8 others by least squares (``lstsq``, the SVD pseudo-inverse, the
+        normal equations; see Notes); 'eig' takes all 9 as the eigenvector of ``AᵀA`` with the
+        smallest eigenvalue (the normalised 8-point algorithm); 'ransac' rejects outliers.
     iter : int, default 1000
         RANSAC only: the maximum number of 8-point samples (it stops earlier once an outlier-free
         sample has been drawn with 99.9 % confidence).
@@ -98,15 +98,17 @@ def fmatrix(
     Raises
     ------
     ValueError
-        Fewer than 8 points, NaN coordinates, collinear points, a degenerate configuration (e.g.
-        all world points on one plane seen by ... a homography-related set), or no RANSAC consensus.
+        Fewer than 8 points, NaN coordinates, collinear points, a configuration that does not
+        determine ``F`` (repeated points, too few in general position), or no RANSAC consensus.
 
     Notes
     -----
     The coordinates are Hartley-conditioned (centred, mean distance sqrt(2)) before solving, and
-    the rank-2 constraint is enforced by SVD, as in the normalised 8-point algorithm; Release 2
-    used the raw coordinates, left ``F`` of rank 3 (see :func:`frefine`) and accepted fewer than
-    8 points, for which ``F`` is not unique.
+    the rank-2 constraint is enforced by SVD, as in the normalised 8-point algorithm. 'lsq',
+    'svd' and 'pinv' fix the largest element of the 'eig' solution in these coordinates (Release
+    2 fixed ``F[2, 2] = 1`` in pixel coordinates, which fails when ``F[2, 2] = 0``, e.g. for a
+    rectified stereo pair). Release 2 used the raw coordinates, left ``F`` of rank 3 (see
+    :func:`frefine`) and accepted fewer than 8 points, for which ``F`` is not unique.
 
     References
     ----------

@@ -90,10 +90,10 @@ def homography(
         Corresponding points ``[x, y]`` (pixels) in the first and second image; ``H`` maps ``Pa``
         to ``Pb``. The world points must be coplanar (or the camera only rotated).
     how : {'lsq', 'svd', 'pinv', 'eig', 'ransac'}, default 'lsq'
-        Method. 'lsq', 'svd' and 'pinv' fix ``H[2, 2] = 1`` and solve the two equations per point
-        in the 8 other unknowns in the least-squares sense (``lstsq``, the SVD pseudo-inverse, or
-        the normal equations); 'eig' takes all 9 unknowns as the eigenvector of ``AᵀA`` with the
-        smallest eigenvalue; 'ransac' rejects outliers (below).
+        Method. 'lsq', 'svd' and 'pinv' fix one element of ``H`` to 1 and solve the two equations
+        per point in the 8 other unknowns in the least-squares sense (``lstsq``, the SVD
+        pseudo-inverse, or the normal equations; see Notes); 'eig' takes all 9 unknowns as the
+        eigenvector of ``AᵀA`` with the smallest eigenvalue; 'ransac' rejects outliers (below).
     iter : int, default 1000
         RANSAC only: the maximum number of 4-point samples (it stops earlier once an outlier-free
         sample has been drawn with 99.9 % confidence).
@@ -122,7 +122,9 @@ def homography(
     -----
     Every method works on Hartley-conditioned coordinates (each point set centred and scaled to
     mean distance sqrt(2)), which makes the fit accurate at pixel scale; Release 2 solved the raw
-    system. For exact data all methods give the same ``H``.
+    system. Release 2's 'lsq', 'svd' and 'pinv' fixed ``H[2, 2] = 1`` in pixel coordinates; in
+    the conditioned coordinates the element fixed is the largest one of the 'eig' solution, so
+    the problem stays well posed. For exact data all methods give the same ``H``.
 
     References
     ----------
