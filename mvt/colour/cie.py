@@ -57,10 +57,10 @@ def cmfxyz(lam: Any) -> np.ndarray:
 
     Notes
     -----
-    Release 2 used a 5 nm table (380..780 nm, 4 decimals) through a cubic spline padded with
-    zeros at 0 m and 1 m, which gave spurious values outside 380..780 nm (x-bar(300 nm) = 0.13,
-    y-bar(1500 nm) = 0.118); mvt uses the CIE 1 nm table and returns 0 outside it
-    (docs/differences-from-r2.md).
+    The toolbox's own table (known from its 2009 version; the Release 2 file is lost) was the
+    5 nm table (380..780 nm, 4 decimals) through a cubic spline padded with zeros at 0 m and
+    1 m, which gave spurious values outside 380..780 nm (x-bar(300 nm) = 0.13, y-bar(1500 nm) =
+    0.118); mvt uses the CIE 1 nm table and returns 0 outside it (docs/differences-from-r2.md).
 
     Examples
     --------
@@ -216,7 +216,7 @@ def ccxyz(lam: Any, e: Any = None) -> np.ndarray:
                          f"given, got {describe(lam_m)}")
     lam_m = np.atleast_1d(lam_m)
     n = lam_m.size
-    if e is None or isinstance(e, (str, bytes, dict, set)):
+    if isinstance(e, (str, bytes, dict, set)):
         raise TypeError(f"ccxyz: argument 'e' must be a real (N,) or (N, M) array, "
                         f"got {describe(e)}")
     spec = np.asarray(e)
