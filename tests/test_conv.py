@@ -31,3 +31,49 @@ def test_every_plane_and_integer_input():
     assert out.dtype == np.float64 and out.shape == im.shape
     for p in range(3):
         np.testing.assert_array_equal(out[..., p], convolve2d(im[..., p].astype(float), k, "same"))
+
+
+# ---------------------------------------------------------------- the _sepconv kernel
+from mvt._kernels import load  # noqa: E402
+from mvt.filters._conv import separable  # noqa: E402
+
+SHAPES = [(1, 1), (2, 3), (7, 9), (13, 4), (4, 13)]
+KLENS = [(1, 1), (2, 4), (3, 5), (9, 1), (11, 12), (15, 15)]
+
+
+def _replicate_reference(im, kc, kr):
+    pad = np.pad(im, ((len(kc), len(kc)), (len(kr), len(kr))), mode="edge")
+    full = convolve2d(pad, np.outer(kc, kr), "full")
+    r0, c0 = len(kc) // 2 + len(kc), len(kr) // 2 + len(kr)
+    return full[r0:r0 + im.shape[0], c0:c0 + im.shape[1]]
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+@pytest.mark.parametrize("klens", KLENS)
+def test_sepconv_kernel_matches_matlab_crop(backend, shape, klens):
+    rng = np.random.default_rng(hash((shape, klens)) % 2**32)
+    im, kc, kr = rng.random(shape), rng.random(klens[0]), rng.random(klens[1])
+    r0, c0 = klens[0] // 2, klens[1] // 2
+    zero = convolve2d(im, np.outer(kc, kr), "full")[r0:r0 + shape[0], c0:c0 + shape[1]]
+    rep = _replicate_reference(im, kc, kr)
+    k = load("_sepconv", backend)
+    for step in (1, 2, 3):
+        out = k.sepconv(im, kc, kr, 0, step)
+        np.testing.assert_allclose(out, zero[::step, ::step], atol=1e-12)
+        np.testing.assert_array_equal(out, load("_sepconv", "python").sepconv(im, kc, kr, 0, step))
+        out = k.sepconv(im, kc, kr, 1, step)
+        np.testing.assert_allclose(out, rep[::step, ::step], atol=1e-12)
+        np.testing.assert_array_equal(out, load("_sepconv", "python").sepconv(im, kc, kr, 1, step))
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.float64, np.int16, bool])
+def test_separable_dtypes_and_planes(backend, dtype):
+    rng = np.random.default_rng(2)
+    im = rng.integers(0, 200, (6, 7, 3)).astype(dtype)
+    kc, kr = np.array([1.0, 2, 1]), np.array([1.0, 0, -1])
+    before = im.copy()
+    out = separable(im, kc, kr, backend=backend)
+    assert out.dtype == np.float64 and out.shape == im.shape
+    np.testing.assert_array_equal(im, before)                 # the input is never written
+    for p in range(3):
+        np.testing.assert_allclose(out[..., p], conv2(im[..., p], np.outer(kc, kr)), atol=1e-12)

@@ -5,6 +5,7 @@
 kernels = [
   '_pnm',
   '_canny',
+  '_sepconv',
   '_hough',
   '_harris',
   '_match',

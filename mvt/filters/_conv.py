@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-__all__ = ["conv2", "conv2_separable"]
+__all__ = ["conv2", "conv2_separable", "separable"]
 
 
 def conv2(im: np.ndarray, k: np.ndarray) -> np.ndarray:
@@ -30,10 +30,34 @@ def conv2(im: np.ndarray, k: np.ndarray) -> np.ndarray:
     return out
 
 
+_KERNEL_DTYPES = (np.float64, np.float32, np.uint8, np.uint16)
+
+
+def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: bool = False,
+              step: int = 1, backend: str | None = None) -> np.ndarray:
+    """``conv2(kcol, krow, im, 'same')`` on every plane, keeping rows and columns ``::step``.
+
+    The compiled kernel ``mvt/_kernels/_sepconv.py`` does both 1-D passes row by row with a
+    one-row buffer. ``replicate`` extends the image by its border pixels instead of zeros.
+    ``im`` is ``(H, W)`` or ``(H, W, P)`` of any real dtype (uint8, uint16, float32 and float64
+    are read directly, others converted to float64); the result is float64. Callers validate.
+    """
+    from .._kernels import load
+
+    kernel = load("_sepconv", backend)
+    kcol = np.ascontiguousarray(kcol, dtype=np.float64).ravel()
+    krow = np.ascontiguousarray(krow, dtype=np.float64).ravel()
+    im = np.asarray(im)
+    if im.dtype not in _KERNEL_DTYPES:
+        im = im.astype(np.float64)
+    flag, step = int(bool(replicate)), int(step)
+    if im.ndim == 2:
+        return kernel.sepconv(np.ascontiguousarray(im), kcol, krow, flag, step)
+    planes = [kernel.sepconv(np.ascontiguousarray(im[..., p]), kcol, krow, flag, step)
+              for p in range(im.shape[2])]
+    return np.stack(planes, axis=2)
+
+
 def conv2_separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray) -> np.ndarray:
     """``conv2(im, outer(kcol, krow), 'same')`` as two 1-D passes (every plane; float64)."""
-    im = np.asarray(im, dtype=np.float64)
-    kcol = np.asarray(kcol, dtype=np.float64).ravel()
-    krow = np.asarray(krow, dtype=np.float64).ravel()
-    out = ndimage.convolve1d(im, kcol, axis=0, mode="constant", cval=0.0)
-    return ndimage.convolve1d(out, krow, axis=1, mode="constant", cval=0.0)
+    return separable(im, kcol, krow)

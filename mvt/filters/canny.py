@@ -16,6 +16,7 @@ import numpy as np
 from scipy import ndimage
 
 from .._util import check_image, check_real
+from ._conv import separable
 
 __all__ = ["icanny"]
 
@@ -44,15 +45,10 @@ def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
     helper of :func:`icanny`).
     """
     g = _gauss1d(sigma)
-    src = im.astype(np.float64) if im.dtype.kind == "b" else im
-    opts = {"mode": "nearest"}
-    s = ndimage.convolve1d(src, g, axis=0, output=np.float64, **opts)
-    ndimage.convolve1d(s, g, axis=1, output=s, **opts)
+    s = separable(im, g, g, replicate=True)
     smooth, diff = np.array([0.25, 0.5, 0.25]), np.array([0.5, 0.0, -0.5])
-    gx = ndimage.convolve1d(s, smooth, axis=0, **opts)
-    ndimage.convolve1d(gx, diff, axis=1, output=gx, **opts)
-    gy = ndimage.convolve1d(s, diff, axis=0, **opts)
-    ndimage.convolve1d(gy, smooth, axis=1, output=gy, **opts)
+    gx = separable(s, smooth, diff, replicate=True)
+    gy = separable(s, diff, smooth, replicate=True)
     return gx, gy
 
 

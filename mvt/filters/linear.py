@@ -3,8 +3,8 @@
 Every filter here is MATLAB's ``conv2(im, K, 'same')`` as Release 2 used it: a true convolution
 (the kernel is flipped), zero padding outside the image (so borders darken), the result the same
 size as the image (:mod:`mvt.filters._conv`). The Gaussian and Sobel kernels are separable, so
-they are applied as two 1-D passes (``scipy.ndimage.convolve1d``, compiled C) instead of one 2-D
-convolution; the result is the same up to rounding.
+they are applied as two 1-D passes (the compiled kernel ``mvt/_kernels/_sepconv.py``) instead of
+one 2-D convolution; the result is the same up to rounding.
 
 Every computed image is float64, whatever the input dtype (CONVENTIONS 3): uint8 input never
 wraps or saturates.
@@ -20,10 +20,9 @@ import math
 from typing import Any, NamedTuple
 
 import numpy as np
-from scipy import ndimage
 
 from .._util import check_image, check_int, check_real, describe
-from ._conv import conv2
+from ._conv import conv2, separable
 
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
 
@@ -37,18 +36,10 @@ def _gauss1d(sigma: float) -> np.ndarray:
     return g / g.sum()
 
 
-def _float_input(im: np.ndarray) -> np.ndarray:
-    # ndimage reads integer and float32 input directly and computes in double; bool it rejects.
-    return im.astype(np.float64) if im.dtype.kind == "b" else im
-
-
 def _smooth(im: np.ndarray, sigma: float) -> np.ndarray:
     """``conv2(im, kgauss(sigma), 'same')`` on every plane, as two 1-D passes (float64)."""
     g = _gauss1d(sigma)
-    out = ndimage.convolve1d(_float_input(im), g, axis=0, output=np.float64,
-                             mode="constant", cval=0.0)
-    # in place: convolve1d buffers each line, so input and output may be the same array
-    return ndimage.convolve1d(out, g, axis=1, output=out, mode="constant", cval=0.0)
+    return separable(im, g, g)
 
 
 def ismooth(im: Any, sigma: float) -> np.ndarray:
@@ -85,8 +76,9 @@ def ismooth(im: Any, sigma: float) -> np.ndarray:
     -----
     The kernel is separable, ``kgauss(sigma) == outer(g, g)``, so the filter runs as a column pass
     and a row pass with the 1-D factor ``g``: ``2(2w+1)`` instead of ``(2w+1)**2`` multiplications
-    per pixel. It equals ``scipy.ndimage.convolve(im, mvt.kgauss(sigma), mode='constant')`` to
-    rounding (``validation/checks/filters.py``).
+    per pixel, in one compiled sweep (``mvt/_kernels/_sepconv.py``) with a one-row buffer. It
+    equals ``scipy.ndimage.convolve(im, mvt.kgauss(sigma), mode='constant')`` to rounding
+    (``validation/checks/filters.py``).
 
     References
     ----------
@@ -234,14 +226,10 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
         raise TypeError(f"isobel: argument 'gradients' must be True or False, "
                         f"got {describe(gradients)}")
     if Dx is None:
-        src = _float_input(im)
-        opts = {"mode": "constant", "cval": 0.0}
         # sh = [1, 2, 1]^T (x) [1, 0, -1] convolved == [-1, 0, 1] correlated along the rows
         diff, smooth = np.array([1.0, 0.0, -1.0]), np.array([1.0, 2.0, 1.0])
-        ih = ndimage.convolve1d(src, smooth, axis=0, output=np.float64, **opts)
-        ndimage.convolve1d(ih, diff, axis=1, output=ih, **opts)
-        iv = ndimage.convolve1d(src, diff, axis=0, output=np.float64, **opts)
-        ndimage.convolve1d(iv, smooth, axis=1, output=iv, **opts)
+        ih = separable(im, smooth, diff)
+        iv = separable(im, diff, smooth)
     else:
         if Dx is None or isinstance(Dx, (str, bytes)):
             raise TypeError(f"isobel: argument 'Dx' must be a 2-D kernel, got {describe(Dx)}")
@@ -264,12 +252,10 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
 
 
 def _subsample(im: np.ndarray, sigma: float, step: int) -> np.ndarray:
-    """Smooth with ``kgauss(sigma)`` and keep every ``step``-th row and column from the first."""
+    """Smooth with ``kgauss(sigma)`` and keep every ``step``-th row and column from the first
+    (only the kept pixels are computed)."""
     g = _gauss1d(sigma)
-    opts = {"mode": "constant", "cval": 0.0}
-    # only the kept rows are needed from the second pass: subsample between the passes
-    rows = ndimage.convolve1d(_float_input(im), g, axis=0, output=np.float64, **opts)[::step]
-    return ndimage.convolve1d(rows, g, axis=1, output=np.float64, **opts)[:, ::step].copy()
+    return separable(im, g, g, step=step)
 
 
 def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray]:
