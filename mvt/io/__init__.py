@@ -5,11 +5,11 @@ and the byte offset; every writer writes a temporary file and renames it.
 """
 
 from ._format import FormatError, atomic_write
-from .camera import Camera, YUVImage, firewire
+from .capture import Camera, YUVImage, firewire
 from .filter import pnmfilt
 from .inr import loadinr, saveinr
 from .pnm import PGMImage, loadpgm, loadppm, savepnm
-from .webcam import MJPEGStream, webcam
+from .netcam import MJPEGStream, webcam
 from .yuv import YUVFrame, YUVStream, yuv2rgb, yuv2rgb2, yuvopen, yuvread, yuvwrite
 
 __all__ = ["Camera", "FormatError", "MJPEGStream", "PGMImage", "YUVFrame", "YUVImage", "YUVStream",

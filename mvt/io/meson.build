@@ -1,2 +1,2 @@
-py.install_sources(['__init__.py', '_format.py', 'camera.py', 'filter.py', 'inr.py', 'pnm.py',
-                    'webcam.py', 'yuv.py'], subdir: 'mvt/io')
+py.install_sources(['__init__.py', '_format.py', 'capture.py', 'filter.py', 'inr.py', 'netcam.py',
+                    'pnm.py', 'yuv.py'], subdir: 'mvt/io')

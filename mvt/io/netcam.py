@@ -56,6 +56,7 @@ def _decode_image(data: bytes, name: str, max_pixels: int) -> np.ndarray:
     buf = io.BytesIO(data)
     try:
         with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # e.g. odd metadata: the pixels are what count
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             try:
                 img = Image.open(buf, formats=_FORMATS)
@@ -63,12 +64,11 @@ def _decode_image(data: bytes, name: str, max_pixels: int) -> np.ndarray:
                 raise FormatError(name, 0, f"the content is not a JPEG, PNG, PNM, GIF or BMP "
                                            f"image (it starts with {data[:16]!r})") from None
             width, height = img.size
-            bands = len(img.getbands())
             pixels = width * height
             if pixels > max_pixels:
                 raise FormatError(name, 0, f"the image claims {width}x{height} pixels, more than "
                                            f"max_pixels={max_pixels}")
-            if pixels * bands > _MAX_RATIO * len(data) + (1 << 16):
+            if 3 * pixels > _MAX_RATIO * len(data) + (1 << 16):  # 3 bytes: RGB out
                 raise FormatError(name, 0, f"the image claims {width}x{height} pixels, more than "
                                            f"{len(data)} bytes of {img.format} can hold")
             img.load()
@@ -92,8 +92,9 @@ def _decode_image(data: bytes, name: str, max_pixels: int) -> np.ndarray:
     except MemoryError:
         raise FormatError(name, 0, "the image is too large to decode") from None
     except Exception as exc:  # any failure inside the decoder means malformed data
-        raise FormatError(name, buf.tell(), f"the image data is malformed or truncated "
-                                            f"({type(exc).__name__}: {exc})") from None
+        raise FormatError(name, min(buf.tell(), len(data)),
+                          f"the image data is malformed or truncated "
+                          f"({type(exc).__name__}: {exc})") from None
     if out.ndim not in (2, 3) or out.shape[0] * out.shape[1] != pixels:
         raise FormatError(name, len(data), "the decoder returned an incomplete image")
     return np.ascontiguousarray(out)
