@@ -17,7 +17,6 @@ import os
 import random
 import re
 import signal
-import sys
 import tracemalloc
 import zlib
 from collections.abc import Callable
@@ -72,7 +71,7 @@ def read_mjpeg(data: bytes) -> None:
         assert im.ndim in (2, 3) and im.nbytes <= 4096 * len(data) + (1 << 16)
 
 
-# -- the corpus of valid inputs ---------------------------------------------------------------------
+# -- the corpus of valid inputs ----------------------------------------------------------------
 
 def _pil(im: np.ndarray, fmt: str, **kw) -> bytes:
     from PIL import Image
@@ -223,7 +222,7 @@ def test_mutations(valid, reader):
                                      ) from exc
 
 
-# -- hypothesis: structured headers with arbitrary fields --------------------------------------------
+# -- hypothesis: structured headers with arbitrary fields ---------------------------------------
 
 numbers = st.one_of(st.integers(-10, 10**12).map(lambda i: str(i).encode()),
                     st.sampled_from(_NASTY_NUMBERS), st.binary(max_size=6))
@@ -334,7 +333,3 @@ def test_file_level_readers_on_mutants(valid, tmp_path):
             except Exception as exc:
                 raise AssertionError(f"{kind} {data[:60]!r}: {type(exc).__name__}: {exc}"
                                      ) from exc
-
-
-if __name__ == "__main__":  # pragma: no cover - a quick manual run: python tests/test_fuzz_readers.py
-    sys.exit(pytest.main([__file__, "-q"]))

@@ -8,10 +8,11 @@ from ._format import FormatError, atomic_write
 from .capture import Camera, YUVImage, firewire
 from .filter import pnmfilt
 from .inr import loadinr, saveinr
-from .pnm import PGMImage, loadpgm, loadppm, savepnm
 from .netcam import MJPEGStream, webcam
+from .pnm import PGMImage, loadpgm, loadppm, savepnm
 from .yuv import YUVFrame, YUVStream, yuv2rgb, yuv2rgb2, yuvopen, yuvread, yuvwrite
 
-__all__ = ["Camera", "FormatError", "MJPEGStream", "PGMImage", "YUVFrame", "YUVImage", "YUVStream",
+__all__ = ["Camera", "FormatError", "MJPEGStream", "PGMImage", "YUVFrame", "YUVImage",
+           "YUVStream",
            "atomic_write", "firewire", "loadinr", "loadpgm", "loadppm", "pnmfilt", "saveinr",
            "savepnm", "webcam", "yuv2rgb", "yuv2rgb2", "yuvopen", "yuvread", "yuvwrite"]
