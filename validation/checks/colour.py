@@ -44,11 +44,12 @@ def blackbody_vs_colour_planck_law():
         yield compare("blackbody", "colour.colorimetry.planck_law (exact c1, c2)",
                       f"200..3000 nm, T={T:g} K", mvt.blackbody(lam, T), ref, tolerance=1e-13,
                       relative=True)
-    # colour's defaults are CIE 015's rounded constants (c2 = 1.4388e-2 m K): a relative
-    # difference of about 1.6e-5 * hc/(lam k T), below 1e-3 on this range.
+    # colour's defaults are CIE 015's rounded constants (c2 = 1.4388e-2 m K, 1.6e-5 above
+    # hc/k): the radiance changes by about 1.6e-5 * hc/(lam k T), which is about 5 near the
+    # peak, so by about 8e-5 of the peak value.
     ref = planck_law(lam, 2856.0)
     yield compare("blackbody", "colour.colorimetry.planck_law (CIE 015 rounded c2 = 1.4388e-2)",
-                  "200..3000 nm, T=2856 K", mvt.blackbody(lam, 2856.0), ref, tolerance=1e-3,
+                  "200..3000 nm, T=2856 K", mvt.blackbody(lam, 2856.0), ref, tolerance=1.2e-4,
                   relative=True)
 
 
@@ -59,7 +60,7 @@ def blackbody_vs_release2_constants():
     for T in (2000.0, 2856.0, 6500.0):
         r2 = 2 * 5.9634e-17 / (lam**5 * np.expm1(1.4387e-2 / (lam * T)))
         yield compare("blackbody", "Release 2 formula (C1 = 5.9634e-17, C2 = 1.4387e-2)",
-                      f"380..1000 nm, T={T:g} K", mvt.blackbody(lam, T), r2, tolerance=4e-3,
+                      f"380..1000 nm, T={T:g} K", mvt.blackbody(lam, T), r2, tolerance=2.5e-3,
                       relative=True,
                       intended_difference="exact CODATA constants; R2's C1 is 0.14 % above h c^2")
 
@@ -80,7 +81,7 @@ def cmfxyz_vs_colour_cie1931():
     bound = np.abs(np.diff(cmfs.values, 2, axis=0)).max() / 8
     yield compare("cmfxyz", "colour.MSDS_CMFS[...] (colour's Sprague interpolation)",
                   "360.5..829.5 nm, half nanometres", mvt.cmfxyz(half * NM), cmfs[half],
-                  tolerance=1.1 * bound)
+                  tolerance=float(1.1 * bound))
     outside = np.array([300.0, 350.0, 359.0, 831.0, 900.0, 1200.0])
     yield compare("cmfxyz", "0 outside the CIE table (R2's spline: x-bar(300 nm) = 0.13)",
                   "300..1200 nm outside 360..830", mvt.cmfxyz(outside * NM),
@@ -171,7 +172,7 @@ def rgb2xyz_vs_colour_and_opencv():
                                  [-0.969256, 1.875992, 0.041556],
                                  [0.055648, -0.204043, 1.057311]]))
     yield compare("rgb2xyz", "Release 2 matrix (inverse with the 3.40479 typo)",
-                  "astronaut.ppm / 255 as linear RGB", xyz, rgb @ r2.T, tolerance=0.1,
+                  "astronaut.ppm / 255 as linear RGB", xyz, rgb @ r2.T, tolerance=0.07,
                   intended_difference="R2's typo made X about 6 % too small; mvt uses the "
                                       "standard matrix")
 
@@ -180,11 +181,12 @@ def rgb2xyz_vs_colour_and_opencv():
 def solar_vs_astm_g173_totals():
     # The integrated irradiance of each ASTM G173-03 reference spectrum, as the standard (and
     # NREL's distribution of it) states it, in W/m^2; the trapezoid rule over the table's own
-    # wavelengths reproduces it to the rounding of the stated totals.
+    # wavelengths reproduces it to within 0.1 W/m^2 (the extraterrestrial total is stated to
+    # 1 decimal, 1348.0).
     wl = np.r_[np.arange(280, 400, 0.5), np.arange(400, 1700), 1700, 1702,
                np.arange(1705, 4001, 5)]
     for spectrum, total in (("global", 1000.37), ("direct", 900.14),
                             ("extraterrestrial", 1348.0)):
         got = np.trapezoid(mvt.solar(wl * NM, spectrum), wl)
         yield compare("solar", f"ASTM G173-03 stated total, {spectrum}", "280..4000 nm",
-                      got, total, tolerance=0.5)
+                      got, total, tolerance=0.1)
