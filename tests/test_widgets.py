@@ -201,6 +201,7 @@ def test_trainseg_clicks_build_the_core_map():
     np.testing.assert_array_equal(w.map, mvt.trainseg(rgb, np.array([[6, 7], [20, 15]])))
     assert np.count_nonzero(w.map) == 2
     assert png_pixels(w._map_png).astype(bool).sum() == 2
+    assert sorted(w._map_marks) == sorted([int(r), int(g)] for g, r in np.argwhere(w.map))
     browser_update(w, {"_command": ["undo", 3]})
     assert w.pixels == [[6, 7]]
     got = []

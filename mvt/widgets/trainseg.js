@@ -28,6 +28,10 @@ function render({ model, el }) {
     view.marks = model.get("pixels") || [];
     view.draw();
   };
+  const mapMarks = () => {
+    mapView.marks = model.get("_map_marks") || [];
+    mapView.draw();
+  };
   let n = 0;
   const send = (name) => {
     n += 1;
@@ -60,14 +64,17 @@ function render({ model, el }) {
   model.on("change:done", onDone);
   model.on("change:_png", onImage);
   model.on("change:_map_png", onMap);
+  model.on("change:_map_marks", mapMarks);
   onDone();
   marks();
+  mapMarks();
   return () => {
     model.off("change:readout", onReadout);
     model.off("change:pixels", marks);
     model.off("change:done", onDone);
     model.off("change:_png", onImage);
     model.off("change:_map_png", onMap);
+    model.off("change:_map_marks", mapMarks);
     view.destroy();
     mapView.destroy();
   };

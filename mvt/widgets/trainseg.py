@@ -61,6 +61,7 @@ class TrainSegWidget(anywidget.AnyWidget):
     _png = t.Bytes(b"").tag(sync=True, **bytes_serialization)
     _map_png = t.Bytes(b"").tag(sync=True, **bytes_serialization)
     _map_shape = t.List(t.Int(), [256, 256]).tag(sync=True)
+    _map_marks = t.List(t.List(t.Int())).tag(sync=True)
     width = t.Int(0).tag(sync=True)
     title = t.Unicode("").tag(sync=True)
     readout = t.Unicode("").tag(sync=True)
@@ -127,6 +128,8 @@ class TrainSegWidget(anywidget.AnyWidget):
         fresh = np.zeros((256, 256))
         self.map = rgmap_add(fresh, self.image, pts) if len(pts) else fresh
         self._map_png = _png(_map_picture(self.map))
+        # single cells are hard to see in a 256x256 picture: mark the set cells ([r, g])
+        self._map_marks = [[int(r), int(g)] for g, r in np.argwhere(self.map > 0)[:1000]]
 
     # --- messages from the browser ----------------------------------------------------------
 
