@@ -29,7 +29,9 @@ OPEN_AND_RUN = """async (path) => {
   await panel.context.ready;
   await panel.sessionContext.ready;
   let kernel = null;
-  for (let i = 0; i < 600 && !(kernel = panel.sessionContext.session?.kernel); i++) await sleep(100);
+  for (let i = 0; i < 600 && !(kernel = panel.sessionContext.session?.kernel); i++) {
+    await sleep(100);
+  }
   await kernel.info;
   app.shell.activateById(panel.id);
   window.mvtPanel = panel;

@@ -211,7 +211,9 @@ def test_camera_grab_sends_an_rgba_frame(page):
     assert sent(page, "_frame_info") == [[240, 320, 1, "rgba"]]
     spread = page.evaluate("""() => { const f = window.model.saved.find((m) => '_frame' in m);
         const a = new Uint8Array(f._frame.buffer); let lo = 255, hi = 0;
-        for (let i = 0; i < a.length; i += 4) { lo = Math.min(lo, a[i + 1]); hi = Math.max(hi, a[i + 1]); }
+        for (let i = 0; i < a.length; i += 4) {
+          lo = Math.min(lo, a[i + 1]); hi = Math.max(hi, a[i + 1]);
+        }
         return hi - lo; }""")
     assert spread > 50  # Chromium's fake camera: a test card, not a constant picture
     # streaming waits for the kernel's acknowledgement before sending the next frame
