@@ -56,22 +56,38 @@ def _from_work(work: np.ndarray, dt: np.dtype) -> np.ndarray:
     return work.astype(dt)
 
 
-def _reverse(work: np.ndarray) -> np.ndarray:
-    """An exact order-reversing map of a working array (its own inverse)."""
-    return -work if work.dtype.kind == "f" else ~work
+def _reverse_inplace(work: np.ndarray) -> None:
+    """An exact order-reversing map of a working array (its own inverse), in place."""
+    if work.dtype.kind == "f":
+        np.negative(work, out=work)
+    else:
+        np.invert(work, out=work)
 
 
 def _top(dt: np.dtype) -> Any:
     return np.inf if dt.kind == "f" else np.iinfo(dt).max
 
 
-def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: str) -> np.ndarray:
-    """The windowed minimum of one 2-D working plane (outside pixels excluded for 'none')."""
+def _bottom(dt: np.dtype) -> Any:
+    return -np.inf if dt.kind == "f" else np.iinfo(dt).min
+
+
+def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: str,
+               maximum: bool = False) -> np.ndarray:
+    """The windowed minimum (or maximum) of one 2-D working plane; 'none' excludes outside
+    pixels. A maximum is ``reverse(min(reverse(a)))``, the reversals done in place on the
+    padded copy and on the result."""
     from .._kernels import load
 
     k = load("_morph", backend)
     hout, wout = out_shape(work.shape, se, edge, func)
-    p = pad(work, se, edge, _top(work.dtype))
+    if maximum:
+        p = pad(work, se, edge, _bottom(work.dtype))
+        if p is work:
+            p = work.copy()
+        _reverse_inplace(p)
+    else:
+        p = pad(work, se, edge, _top(work.dtype))
     n, m = se.shape
     if se.is_rectangle:
         if m > 1:
@@ -84,12 +100,16 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
             k.min_cols(rows, n, out)
         else:
             out = rows
-        return out.copy() if out is work else out  # a 1x1 element with 'trim'
-    out = np.full((hout, wout), _top(work.dtype), work.dtype)
-    k.min_runs(p, se.qruns, se.lengths, out)
-    if edge == "none" and not se.origin_on:
-        # A window may then miss the image entirely: refuse rather than invent a value.
-        check_not_empty(work.shape, se, func)
+        if out is work:  # a 1x1 element with 'trim'
+            out = out.copy()
+    else:
+        out = np.full((hout, wout), _top(work.dtype), work.dtype)
+        k.min_runs(p, se.qruns, se.lengths, out)
+        if edge == "none" and not se.origin_on:
+            # A window may then miss the image entirely: refuse rather than invent a value.
+            check_not_empty(work.shape, se, func)
+    if maximum:
+        _reverse_inplace(out)
     return out
 
 
@@ -111,10 +131,8 @@ def _minmax(im: np.ndarray, se: SE, op: str, edge: str, backend: str | None,
 
     def one(plane: np.ndarray) -> np.ndarray:
         work = np.ascontiguousarray(_to_work(plane))
-        if op == "min":
-            return _from_work(_min_plane(work, se, edge, backend, func), plane.dtype)
-        res = _min_plane(np.ascontiguousarray(_reverse(work)), se, edge, backend, func)
-        return _from_work(_reverse(res), plane.dtype)
+        res = _min_plane(work, se, edge, backend, func, maximum=(op == "max"))
+        return _from_work(res, plane.dtype)
 
     return per_plane(im, one)
 
