@@ -106,6 +106,9 @@ def test_blackbody_broadcasts_and_returns_scalars_for_scalars():
     assert grid[1, 2] == mvt.blackbody(500 * NM, 6000.0)
     assert isinstance(mvt.blackbody(500e-9, 5000), np.floating)
     assert mvt.blackbody(400e-9, 5) == 0.0    # underflow, no warning
+    assert mvt.blackbody(1e-70, 5000.0) == 0.0   # lam**5 underflows too: still 0, not NaN
+    # just below the overflow of exp: tiny but not 0
+    assert 0 < mvt.blackbody(h * c / (705 * k * 1000.0), 1000.0) < 1e-250
 
 
 @pytest.mark.parametrize("lam, T, exc", [

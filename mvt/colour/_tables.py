@@ -42,7 +42,7 @@ def check_wavelengths(lam: Any, func: str, name: str = "lam", *, table: bool = T
     if arr.dtype.kind not in "iuf":
         raise TypeError(f"{func}: argument {name!r} must be a wavelength in metres (a real number "
                         f"or array), got {describe(arr)}")
-    arr = arr.astype(np.float64)
+    arr = np.asarray(arr, dtype=np.float64)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{func}: argument {name!r} must be finite, got NaN or infinity")
     if arr.size and not np.all(arr > 0):

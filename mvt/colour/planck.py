@@ -61,7 +61,7 @@ def blackbody(lam: Any, T: Any) -> Any:
     -----
     Release 2 used the constants ``C1 = 5.9634e-17`` (close to, but 0.14 % above, ``h c**2``) and
     ``C2 = 1.4387e-2``; mvt uses the exact values (docs/differences-from-r2.md). The result
-    underflows to 0 where ``h c / (lam k T)`` exceeds about 700 (short wavelengths at low
+    underflows to 0 where ``h c / (lam k T)`` exceeds about 709 (short wavelengths at low
     temperature), without a warning.
 
     Examples
@@ -88,7 +88,7 @@ def blackbody(lam: Any, T: Any) -> Any:
     if T.dtype.kind not in "iuf":
         raise TypeError(f"blackbody: argument 'T' must be a temperature in kelvin (a real number "
                         f"or array), got {describe(T)}")
-    T = T.astype(np.float64)
+    T = np.asarray(T, dtype=np.float64)
     if not np.all(np.isfinite(T)):
         raise ValueError("blackbody: argument 'T' must be finite, got NaN or infinity")
     if T.size and not np.all(T > 0):
@@ -98,10 +98,11 @@ def blackbody(lam: Any, T: Any) -> Any:
     except ValueError:
         raise ValueError(f"blackbody: arguments 'lam' and 'T' must broadcast, got shapes "
                          f"{lam.shape} and {T.shape}") from None
-    with np.errstate(over="ignore"):
-        x = C2 / (lam * T)
-    # exp(x) overflows above x = 709; the radiance there is below 1e-290 of its peak: 0.
-    live = x < 700.0
-    e = np.zeros(x.shape)
-    e[live] = C1 / lam[live] ** 5 / np.expm1(x[live])
+    # Where exp(x) overflows (x > 709) the radiance is below 1e-290 of its peak: inf in the
+    # denominator gives exactly 0. Only absurdly short wavelengths (< 1e-61 m) make lam**5
+    # underflow too, giving inf/inf: their radiance is 0 as well.
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        e = np.asarray(C1 / lam**5 / np.expm1(C2 / (lam * T)))
+    if np.isnan(e).any():
+        e[np.isnan(e)] = 0.0
     return e[()] if e.ndim == 0 else e

@@ -53,7 +53,7 @@ def _as_real(x: Any, name: str) -> np.ndarray:
     arr = np.asarray(x)
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"rgb2xyz: argument {name!r} must be a real array, got {describe(arr)}")
-    return arr.astype(np.float64)
+    return np.asarray(arr, dtype=np.float64)
 
 
 def _apply(rgb: np.ndarray, m: np.ndarray, backend: str | None = None) -> np.ndarray:
