@@ -61,6 +61,20 @@ def test_icanny_disc_is_thin_and_closed():
     assert not blocks.any()
 
 
+def test_icanny_manual_example(camera):
+    # >> ic = icanny(lena);   defaults sigma 1, th1 0.5, th0 0.1
+    ic = mvt.icanny(camera)
+    assert ic.shape == camera.shape and ic.dtype == np.float64
+    assert ic.max() == 1.0 and ic.min() == 0.0
+    edge = ic > 0
+    assert 0.005 < edge.mean() < 0.1
+    assert np.all(ic[edge] > 0.1)                  # nothing below the lower threshold survives
+    # edges are thin: almost no 2x2 blocks of edge pixels
+    blocks = edge[:-1, :-1] & edge[1:, :-1] & edge[:-1, 1:] & edge[1:, 1:]
+    assert blocks.sum() < 0.01 * edge.sum()
+    np.testing.assert_array_equal(mvt.icanny(camera, 1, 0.5, 0.1), ic)
+
+
 def test_icanny_output_is_normalised_strength_at_edge_pixels(camera):
     im = camera[100:228, 150:278]
     e0 = mvt.icanny(im, 1.5, 0)                   # th1 = 0: no hysteresis

@@ -1,0 +1,198 @@
+"""Filters and monadic operations side by side with OpenCV, SciPy and scikit-image.
+
+Every group runs the same input through each library with matched parameters (the same Gaussian
+kernel half-width ``ceil(2 sigma)``, zero or matched borders). OpenCV returns uint8 for uint8
+input where mvt returns float64 (CONVENTIONS 3), which is part of what is compared.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import pytest
+from scipy import ndimage
+
+import mvt
+from benchmarks.common import bench
+
+SIGMA = 2.0
+W = math.ceil(2 * SIGMA)          # kgauss half-width
+
+
+@pytest.fixture(scope="module", params=["512 uint8", "512 float64", "2048 uint8", "2048 float64"])
+def image(request, camera512, camera2048):
+    size, dtype = request.param.split()
+    im = camera512 if size == "512" else camera2048
+    return request.param, (im if dtype == "uint8" else im.astype(np.float64))
+
+
+@pytest.fixture(scope="module", params=["512 uint8", "2048 uint8"])
+def image_u8(request, camera512, camera2048):
+    return request.param, (camera512 if request.param.startswith("512") else camera2048)
+
+
+# ---------------------------------------------------------------- ismooth
+LIBS = ["mvt", "cv2", "cv2-1t", "scipy", "skimage"]
+
+
+def _ismooth_impl(lib):
+    if lib == "mvt":
+        return lambda im: mvt.ismooth(im, SIGMA)
+    if lib in ("cv2", "cv2-1t"):
+        return lambda im: cv2.GaussianBlur(im, (2 * W + 1, 2 * W + 1), SIGMA,
+                                           borderType=cv2.BORDER_CONSTANT)
+    if lib == "scipy":
+        return lambda im: ndimage.gaussian_filter(im, SIGMA, truncate=W / SIGMA, mode="constant",
+                                                  output=np.float64)
+    from skimage.filters import gaussian
+
+    return lambda im: gaussian(im, sigma=SIGMA, truncate=W / SIGMA, mode="constant",
+                               preserve_range=True)
+
+
+@pytest.mark.parametrize("lib", LIBS)
+def test_ismooth(benchmark, image, lib):
+    name, im = image
+    bench(benchmark, f"ismooth sigma=2 {name}", lib, _ismooth_impl(lib), im)
+
+
+# ---------------------------------------------------------------- isobel
+def _isobel_impl(lib):
+    if lib == "mvt":
+        return mvt.isobel
+    if lib in ("cv2", "cv2-1t"):
+        def f(im):
+            gx = cv2.Sobel(im, cv2.CV_64F, 1, 0, borderType=cv2.BORDER_CONSTANT)
+            gy = cv2.Sobel(im, cv2.CV_64F, 0, 1, borderType=cv2.BORDER_CONSTANT)
+            return cv2.magnitude(gx, gy)
+        return f
+    if lib == "scipy":
+        def g(im):
+            x = im.astype(np.float64, copy=False)
+            return np.hypot(ndimage.sobel(x, 1, mode="constant"), ndimage.sobel(x, 0,
+                                                                                mode="constant"))
+        return g
+    from skimage.filters import sobel
+
+    return lambda im: sobel(im.astype(np.float64, copy=False), mode="constant")
+
+
+@pytest.mark.parametrize("lib", LIBS)
+def test_isobel(benchmark, image, lib):
+    name, im = image
+    bench(benchmark, f"isobel {name}", lib, _isobel_impl(lib), im)
+
+
+# ---------------------------------------------------------------- ilaplace
+@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "scipy"])
+def test_ilaplace(benchmark, image, lib):
+    name, im = image
+    f = {"mvt": mvt.ilaplace,
+         "cv2": lambda x: cv2.Laplacian(x, cv2.CV_64F, borderType=cv2.BORDER_CONSTANT),
+         "cv2-1t": lambda x: cv2.Laplacian(x, cv2.CV_64F, borderType=cv2.BORDER_CONSTANT),
+         "scipy": lambda x: ndimage.laplace(x.astype(np.float64, copy=False), mode="constant")}
+    bench(benchmark, f"ilaplace {name}", lib, f[lib], im)
+
+
+# ---------------------------------------------------------------- icanny
+@pytest.mark.parametrize("lib", LIBS[:3] + ["skimage"])
+def test_icanny(benchmark, image_u8, lib):
+    name, im = image_u8
+    if lib == "mvt":
+        f = mvt.icanny
+    elif lib == "skimage":
+        from skimage.feature import canny
+
+        def f(x):
+            return canny(x.astype(np.float64), 1.0, low_threshold=10, high_threshold=50,
+                         mode="nearest")
+    else:
+        def f(x):   # cv2.Canny has no smoothing of its own: blur first, as icanny does
+            return cv2.Canny(cv2.GaussianBlur(x, (7, 7), 1.0), 40, 200, L2gradient=True)
+    bench(benchmark, f"icanny sigma=1 {name}", lib, f, im)
+
+
+# ---------------------------------------------------------------- ipyramid
+def _pyramid_cv2(im):
+    levels = [im]
+    while levels[-1].shape[0] > 1 or levels[-1].shape[1] > 1:
+        levels.append(cv2.pyrDown(levels[-1]))
+    return levels
+
+
+def _pyramid_scipy(im):
+    levels = [im.astype(np.float64)]
+    while levels[-1].shape[0] > 1 or levels[-1].shape[1] > 1:
+        levels.append(ndimage.gaussian_filter(levels[-1], 1.0, truncate=2.0,
+                                              mode="constant")[::2, ::2])
+    return levels
+
+
+def _pyramid_skimage(im):
+    from skimage.transform import pyramid_gaussian
+
+    return list(pyramid_gaussian(im, sigma=1.0, preserve_range=True))
+
+
+@pytest.mark.parametrize("lib", LIBS)
+def test_ipyramid(benchmark, image_u8, lib):
+    name, im = image_u8
+    f = {"mvt": mvt.ipyramid, "cv2": _pyramid_cv2, "cv2-1t": _pyramid_cv2,
+         "scipy": _pyramid_scipy, "skimage": _pyramid_skimage}[lib]
+    bench(benchmark, f"ipyramid to 1x1 {name}", lib, f, im)
+
+
+# ---------------------------------------------------------------- monadic
+@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "skimage"])
+def test_inormhist(benchmark, image_u8, lib):
+    name, im = image_u8
+    if lib == "skimage":
+        from skimage.exposure import equalize_hist
+
+        f = equalize_hist
+    else:
+        f = mvt.inormhist if lib == "mvt" else cv2.equalizeHist
+    bench(benchmark, f"inormhist {name}", lib, f, im)
+
+
+@pytest.fixture(scope="module")
+def rgb2048():
+    rng = np.random.default_rng(5)
+    return rng.integers(0, 256, (2048, 2048, 3), dtype=np.uint8)
+
+
+@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "skimage"])
+def test_imono(benchmark, rgb2048, lib):
+    if lib == "skimage":
+        from skimage.color import rgb2gray
+
+        f = rgb2gray
+    else:
+        f = mvt.imono if lib == "mvt" else (lambda x: cv2.cvtColor(x, cv2.COLOR_RGB2GRAY))
+    bench(benchmark, "imono 2048 uint8 rgb", lib, f, rgb2048)
+
+
+@pytest.mark.parametrize("lib", ["mvt", "skimage"])
+def test_istretch(benchmark, camera2048, lib):
+    if lib == "mvt":
+        f = mvt.istretch
+    else:
+        from skimage.exposure import rescale_intensity
+
+        def f(x):
+            return rescale_intensity(x.astype(np.float64), out_range=(0.0, 1.0))
+    bench(benchmark, "istretch 2048 uint8", lib, f, camera2048)
+
+
+@pytest.mark.parametrize("lib", ["mvt", "skimage"])
+def test_igamma(benchmark, camera2048, lib):
+    if lib == "mvt":
+        f = mvt.igamma
+    else:
+        from skimage.exposure import adjust_gamma
+
+        def f(x, g):
+            return adjust_gamma(x.astype(np.float64) / 255, g)
+    bench(benchmark, "igamma 2048 uint8", lib, f, camera2048, 0.45)
