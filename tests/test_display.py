@@ -304,3 +304,23 @@ def test_pointer_near_the_top_left_edge_is_pixel_0():
     d.fig.canvas.draw()
     _click(d.fig, d.ax, -0.45, -0.45)
     assert d.xy == (0, 0)
+
+
+def test_doctests():
+    import doctest
+
+    from mvt.display import roi, show
+
+    for module in (show, roi):
+        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert result.attempted > 0 and result.failed == 0, module.__name__
+
+
+def test_jupyter_without_anywidget_falls_back_to_matplotlib(monkeypatch, caplog):
+    import sys
+
+    monkeypatch.setattr(mvt.display.show, "_in_jupyter", lambda: True)
+    monkeypatch.setitem(sys.modules, "anywidget", None)  # import anywidget -> ImportError
+    assert isinstance(mvt.idisp(np.zeros((2, 2))), IDispFigure)
+    assert isinstance(mvt.iroi(np.zeros((2, 2))), RoiFigure)
+    assert "pip install mvt[lab]" in caplog.text
