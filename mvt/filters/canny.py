@@ -39,16 +39,20 @@ def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
     """Gradients ``(gx, gy)`` of a 2-D image smoothed with a Gaussian of ``sigma``, float64.
 
     The smoothed image is differentiated with the Sobel kernels divided by 8, so a ramp of slope
-    1 gives exactly 1 (grey levels per pixel). ``gx`` is positive where intensity increases to
+    1 gives exactly 1 (grey levels per pixel). Both steps are one separable filter; the
+    replicated border is that of the image (for the smoothed image, the difference is confined to
+    the outermost ``w + 1`` pixels). ``gx`` is positive where intensity increases to
     the right, ``gy`` where it increases downward. Outside the image the border pixel is
     replicated, so the image edge itself is not an edge. Arguments are not checked (internal
     helper of :func:`icanny`).
     """
     g = _gauss1d(sigma)
-    s = separable(im, g, g, replicate=True)
-    smooth, diff = np.array([0.25, 0.5, 0.25]), np.array([0.5, 0.0, -0.5])
-    gx = separable(s, smooth, diff, replicate=True)
-    gy = separable(s, diff, smooth, replicate=True)
+    # Gaussian then Sobel/8, as one separable filter per gradient: the 1-D factors are the
+    # Gaussian convolved with the Sobel smoothing [1, 2, 1]/4 and difference [1, 0, -1]/2
+    smooth = np.convolve(g, [0.25, 0.5, 0.25])
+    diff = np.convolve(g, [0.5, 0.0, -0.5])
+    gx = separable(im, smooth, diff, replicate=True)
+    gy = separable(im, diff, smooth, replicate=True)
     return gx, gy
 
 
@@ -151,7 +155,9 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     from .._kernels import load
 
     gx, gy = _gradients(im, sigma)
-    mag = np.hypot(gx, gy)
+    mag = gx * gx
+    mag += gy * gy
+    np.sqrt(mag, out=mag)
     e = load("_canny").nms(np.ascontiguousarray(gx), np.ascontiguousarray(gy),
                            np.ascontiguousarray(mag))
     emax = e.max()
