@@ -56,8 +56,12 @@ def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
     solution, which keeps the problem well posed (an element near 0, such as ``F[2, 2]`` of a
     rectified stereo pair, cannot be fixed to 1).
     """
-    _, s, Vt = np.linalg.svd(A, full_matrices=True)
-    if A.shape[0] < 8 or s[7] <= 1e-12 * s[0]:
+    if A.shape[0] < 8:
+        raise ValueError(f"{func}: too few equations to determine a {what}")
+    if A.shape[0] < 9:  # so that the thin SVD still has all 9 right singular vectors
+        A = np.vstack([A, np.zeros((9 - A.shape[0], 9))])
+    _, s, Vt = np.linalg.svd(A, full_matrices=False)
+    if s[7] <= 1e-12 * s[0]:
         raise ValueError(f"{func}: the points do not determine a unique {what} (degenerate "
                          "configuration, e.g. repeated points or too many on one line)")
     h = Vt[-1]

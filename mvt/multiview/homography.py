@@ -67,9 +67,7 @@ def _fit(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray:
 
 
 def _transfer(H: np.ndarray, p: np.ndarray) -> np.ndarray:
-    x = p @ H[:, :2].T + H[:, 2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return x[:, :2] / x[:, 2:3]
+    return homtrans(H, p)
 
 
 def homography(
@@ -207,11 +205,15 @@ def homtrans(H: Any, p: Any) -> np.ndarray:
     """
     H = check_matrix33(H, "homtrans", "H")
     pts = check_points(p, "homtrans", "p", ncols=(2, 3))
-    if pts.shape[1] == 2:
-        pts = np.hstack([pts, np.ones((pts.shape[0], 1))])
-    x = pts @ H.T
+    x, y = pts[:, 0], pts[:, 1]
+    w = pts[:, 2] if pts.shape[1] == 3 else 1.0
+    # element-wise rather than a (N, 3) @ (3, 3) BLAS product: as exact, and faster for large N
+    out = np.empty((pts.shape[0], 2))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return x[:, :2] / x[:, 2:3]
+        s = H[2, 0] * x + H[2, 1] * y + H[2, 2] * w
+        out[:, 0] = (H[0, 0] * x + H[0, 1] * y + H[0, 2] * w) / s
+        out[:, 1] = (H[1, 0] * x + H[1, 1] * y + H[1, 2] * w) / s
+    return out
 
 
 def _close(a: float, b: float, scale: float) -> bool:
