@@ -1,1 +1,2 @@
-py.install_sources(['__init__.py'], subdir: 'mvt/segmentation')
+py.install_sources(['__init__.py', 'colour.py', 'clustering.py', 'label.py'],
+                   subdir: 'mvt/segmentation')
