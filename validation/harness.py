@@ -95,7 +95,8 @@ def compare(
             if relative:
                 scale = float(np.max(np.abs(e[ok]))) if ok.any() else 0.0
                 err = err / scale if scale > 0 else err
-    return Row(function, reference, input, err, float(tolerance), err <= tolerance,
+    tolerance = float(tolerance)
+    return Row(function, reference, input, float(err), tolerance, bool(err <= tolerance),
                intended_difference, detail=detail)
 
 
