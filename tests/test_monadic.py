@@ -173,3 +173,24 @@ def test_istretch_range(a, newmax):
         np.testing.assert_allclose(out.ravel(), (x - x.min()) / (x.max() - x.min()) * newmax)
     else:
         assert out.max() == 0
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float64])
+def test_mono_kernel_backends_agree(backend, dtype):
+    from mvt._kernels import load
+
+    rgb = np.random.default_rng(9).integers(0, 256, (5, 7, 3)).astype(dtype)
+    out = load("_mono", backend).mono(rgb, 0.299, 0.587, 0.114)
+    np.testing.assert_array_equal(out, load("_mono", "python").mono(rgb, 0.299, 0.587, 0.114))
+    x = rgb.astype(float)
+    np.testing.assert_allclose(out, 0.299 * x[..., 0] + 0.587 * x[..., 1] + 0.114 * x[..., 2],
+                               rtol=1e-15)
+
+
+def test_imono_other_dtypes_and_views():
+    rgb = np.random.default_rng(10).integers(0, 100, (4, 6, 3))
+    ref = mvt.imono(rgb.astype(np.float64))
+    for dtype in (np.int16, np.int64, np.float32, bool):
+        np.testing.assert_allclose(mvt.imono(rgb.astype(dtype)),
+                                   mvt.imono(rgb.astype(dtype).astype(np.float64)), rtol=1e-15)
+    np.testing.assert_allclose(mvt.imono(rgb[:, ::-2]), ref[:, ::-2])   # a non-contiguous view

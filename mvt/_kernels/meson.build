@@ -6,6 +6,7 @@ kernels = [
   '_pnm',
   '_canny',
   '_sepconv',
+  '_mono',
   '_hough',
   '_harris',
   '_match',

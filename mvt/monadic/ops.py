@@ -143,12 +143,13 @@ def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
     method = check_choice(method, ("rec601", "rec709", "value"), "imono", "method")
     if method == "value":
         return rgb.max(axis=2)
+    from .._kernels import load
+
     wr, wg, wb = _WEIGHTS[method]
-    x = rgb.astype(np.float64) if rgb.dtype.kind == "b" else rgb
-    out = np.multiply(x[..., 0], wr, dtype=np.float64)
-    out += np.multiply(x[..., 1], wg, dtype=np.float64)
-    out += np.multiply(x[..., 2], wb, dtype=np.float64)
-    return out
+    if rgb.dtype not in (np.uint8, np.uint16, np.float64):
+        rgb = rgb.astype(np.float64)
+    # one pass over the interleaved pixels (mvt/_kernels/_mono.py)
+    return load("_mono").mono(np.ascontiguousarray(rgb), wr, wg, wb)
 
 
 def inormhist(im: Any) -> np.ndarray:
