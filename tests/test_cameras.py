@@ -263,6 +263,18 @@ def test_invcamcal_central_round_trip_any_scale():
         assert abs(delta) < 1e-12
 
 
+@given(st.floats(-3, 3), st.floats(-1.5, 1.5), st.floats(-3, 3), st.floats(0.5, 2),
+       st.floats(-300, 300), st.floats(-1e3, 1e3).filter(lambda s: abs(s) > 1e-3))
+def test_invcamcal_round_trip_property(a, b, c, aspect, u0, scale):
+    cp = CameraParams(f=5e-3, u0=u0, v0=-u0 / 2, px=1.5e5, py=1.5e5 * aspect)
+    T = transl(c, -c / 2, 2 * a) @ trotz(a) @ troty(b) @ trotx(c)
+    Tcam, K, uv0, delta = invcamcal(scale * camcalp_c(cp, T))
+    np.testing.assert_allclose(Tcam, T, atol=1e-9)
+    np.testing.assert_allclose(K, [750, 750 * aspect], rtol=1e-9)
+    np.testing.assert_allclose(uv0, [u0, -u0 / 2], atol=1e-8)
+    assert abs(delta) < 1e-9
+
+
 def test_invcamcal_thin_lens_centre_of_projection():
     T = transl(1, 2, -5) @ trotx(0.2) @ troty(0.3)
     r = invcamcal(camcalp(pulnix(), T))
@@ -361,6 +373,15 @@ def test_camcalt_plane_at_nonzero_z_and_world_origin_on_axis():
     Tcam2, f2, _ = camcalt(D2, par)
     np.testing.assert_allclose(Tcam2, transl(0, 0, 0.25) @ T, atol=1e-9)
     assert f2 == pytest.approx(f)
+
+
+def test_camcalt_five_points_minimum():
+    T = POSES[0]
+    D, par = _tsai_data(8e-3, 0.0, T, noise=0.0, seed=0, n=3)
+    D = D[[0, 2, 4, 6, 8]]  # corners and centre of a 3x3 grid
+    Tcam, f, _ = camcalt(D, par)
+    assert f == pytest.approx(8e-3, rel=1e-6)
+    np.testing.assert_allclose(Tcam, T, atol=1e-6)
 
 
 def test_camcalt_errors():

@@ -139,7 +139,7 @@ def camcald(D: Any) -> CamcaldResult:
     A[0::2, 8:12] = -u[:, 0:1] * X
     A[1::2, 4:8] = X
     A[1::2, 8:12] = -u[:, 1:2] * X
-    _, s, Vt = np.linalg.svd(A)
+    _, s, Vt = np.linalg.svd(A, full_matrices=False)  # 2N >= 12 rows: Vt is 12 x 12
     if s[10] < 1e-10 * s[0]:
         raise ValueError("camcald: the data do not determine a unique calibration matrix "
                          "(degenerate point configuration)")
@@ -348,8 +348,10 @@ def camcalt(D: Any, PAR: Any) -> CamcaltResult:
     # (1) radial alignment constraint, homogeneous in v = [r1, r2, tx, r4, r5, ty]
     sw = np.sqrt(np.mean(xw * xw + yw * yw)) or 1.0
     A = np.column_stack([Yd * xw / sw, Yd * yw / sw, Yd, -Xd * xw / sw, -Xd * yw / sw, -Xd])
+    if A.shape[0] < 6:  # so that the thin SVD has all 6 right singular vectors
+        A = np.vstack([A, np.zeros((6 - A.shape[0], 6))])
     _, s, Vt = np.linalg.svd(A, full_matrices=False)
-    if s.size < 6 or s[4] < 1e-10 * s[0]:
+    if s[4] < 1e-10 * s[0]:
         raise ValueError("camcalt: the data do not determine the camera pose (degenerate "
                          "configuration: are the points well spread and the image coordinates "
                          "distinct from the principal point?)")
