@@ -13,6 +13,6 @@ from .pnm import PGMImage, loadpgm, loadppm, savepnm
 from .yuv import YUVFrame, YUVStream, yuv2rgb, yuv2rgb2, yuvopen, yuvread, yuvwrite
 
 __all__ = ["Camera", "FormatError", "MJPEGStream", "PGMImage", "YUVFrame", "YUVImage",
-           "YUVStream",
-           "atomic_write", "firewire", "loadinr", "loadpgm", "loadppm", "pnmfilt", "saveinr",
-           "savepnm", "webcam", "yuv2rgb", "yuv2rgb2", "yuvopen", "yuvread", "yuvwrite"]
+           "YUVStream", "atomic_write", "firewire", "loadinr", "loadpgm", "loadppm", "pnmfilt",
+           "saveinr", "savepnm", "webcam", "yuv2rgb", "yuv2rgb2", "yuvopen", "yuvread",
+           "yuvwrite"]

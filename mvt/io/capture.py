@@ -82,7 +82,15 @@ class Camera:
         self.framerate = framerate
         self.frame = 0
         self.closed = False
-        self._cap = cv2.VideoCapture(device)
+        logging = getattr(cv2, "utils", None) and getattr(cv2.utils, "logging", None)
+        level = logging.getLogLevel() if logging else None
+        if logging:  # OpenCV's own warnings would print; the error below says it instead
+            logging.setLogLevel(logging.LOG_LEVEL_SILENT)
+        try:
+            self._cap = cv2.VideoCapture(device)
+        finally:
+            if logging:
+                logging.setLogLevel(level)
         if not self._cap.isOpened():
             self._cap.release()
             what = f"/dev/video{device}" if isinstance(device, int) else repr(device)
