@@ -235,3 +235,15 @@ def test_zcross_errors():
         mvt.zcross(np.ones((3, 3, 3)))
     with pytest.raises(TypeError, match="zcross"):
         mvt.zcross("image")
+
+
+def test_hysteresis_kernel_matches_label_reference(backend):
+    rng = np.random.default_rng(12)
+    for shape in [(1, 1), (3, 1), (9, 13), (40, 37)]:
+        e = rng.random(shape) ** 3
+        e[rng.random(shape) < 0.3] = 0
+        for th1, th0 in [(0.5, 0.1), (0.3, 0.3), (0.9, 0.0), (1.0, 0.05)]:
+            out = load("_canny", backend).hysteresis(e, th1, th0)
+            assert out.dtype == np.uint8
+            np.testing.assert_array_equal(out.astype(bool), canny._hysteresis(e, th1, th0))
+            np.testing.assert_array_equal(out, load("_canny", "python").hysteresis(e, th1, th0))

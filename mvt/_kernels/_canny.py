@@ -1,7 +1,9 @@
-"""Canny non-maximum suppression along the gradient direction (mvt.filters.canny.icanny).
+"""Canny non-maximum suppression along the gradient direction, and hysteresis
+(mvt.filters.canny.icanny).
 
-The wrapper passes C-contiguous float64 arrays of one shape (H, W) with H, W >= 1; the
-outermost rows and columns are never examined (they have no neighbour on one side) and stay 0.
+The wrapper passes C-contiguous float64 arrays of one shape (H, W) with H, W >= 1. In ``nms``
+the outermost rows and columns are never examined (they have no neighbour on one side) and
+stay 0.
 """
 
 import numpy as np
@@ -39,4 +41,35 @@ def nms(gx, gy, mag):
                 down = (1.0 - t) * mag[r - sy, c] + t * mag[r - sy, c - sx]
             if m >= up and m > down:
                 out[r, c] = m
+    return out
+
+
+#pythran export hysteresis(float64[:,:], float64, float64)
+def hysteresis(e, th1, th0):
+    """1 where a pixel is 8-connected to a seed (``e >= th1``) through pixels with ``e > th0``
+    (seeds included), else 0 (uint8).
+
+    A depth-first flood fill from every seed. Each pixel is marked before it is pushed, so the
+    stack never holds more than H*W entries.
+    """
+    h, w = e.shape
+    out = np.zeros((h, w), dtype=np.uint8)
+    stack = np.zeros(h * w, dtype=np.int64)
+    for r in range(h):
+        for c in range(w):
+            if out[r, c] != 0 or e[r, c] < th1:
+                continue
+            out[r, c] = 1
+            stack[0] = r * w + c
+            n = 1
+            while n > 0:
+                n -= 1
+                pr = stack[n] // w
+                pc = stack[n] % w
+                for rr in range(max(pr - 1, 0), min(pr + 2, h)):
+                    for cc in range(max(pc - 1, 0), min(pc + 2, w)):
+                        if out[rr, cc] == 0 and (e[rr, cc] > th0 or e[rr, cc] >= th1):
+                            out[rr, cc] = 1
+                            stack[n] = rr * w + cc
+                            n += 1
     return out

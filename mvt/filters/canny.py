@@ -57,7 +57,11 @@ def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _hysteresis(e: np.ndarray, th1: float, th0: float) -> np.ndarray:
-    """Pixels of ``e`` 8-connected through ``e > th0`` to a seed ``e >= th1`` (boolean)."""
+    """Pixels of ``e`` 8-connected through ``e > th0`` to a seed ``e >= th1`` (boolean).
+
+    The NumPy reference (connected components with ``scipy.ndimage.label``); icanny uses the
+    flood-fill kernel ``_canny.hysteresis``, which visits only the edge pixels.
+    """
     seeds = e >= th1
     candidates = (e > th0) | seeds
     labels, n = ndimage.label(candidates, structure=_EIGHT)
@@ -114,7 +118,8 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
        ``sqrt(gx**2 + gy**2)`` is not smaller than the magnitude one pixel up the gradient and
        larger than the one down it, both linearly interpolated between neighbours; this thins
        edges to one pixel (compiled kernel ``mvt/_kernels/_canny.py``).
-    3. Normalisation by the largest kept magnitude, then hysteresis with 8-connectivity.
+    3. Normalisation by the largest kept magnitude, then hysteresis with 8-connectivity (a flood
+       fill from the seeds, in the same kernel module).
 
     This is the detector the manual describes (Canny 1986) with the manual's parameters.
     Release 2's code suppressed non-maxima per axis (a pixel was kept when it was a maximum along
@@ -154,17 +159,17 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
 
     from .._kernels import load
 
+    kernel = load("_canny")
     gx, gy = _gradients(im, sigma)
     mag = gx * gx
     mag += gy * gy
     np.sqrt(mag, out=mag)
-    e = load("_canny").nms(np.ascontiguousarray(gx), np.ascontiguousarray(gy),
-                           np.ascontiguousarray(mag))
+    e = kernel.nms(np.ascontiguousarray(gx), np.ascontiguousarray(gy), np.ascontiguousarray(mag))
     emax = e.max()
     if emax <= 0:
         return np.zeros(im.shape)
     e /= emax
     if th1 == 0:
         return e
-    e[~_hysteresis(e, th1, th0)] = 0.0
+    e[kernel.hysteresis(e, th1, th0) == 0] = 0.0
     return e
