@@ -205,3 +205,29 @@ def test_subpixel_errors():
         mvt.subpixel(np.zeros((5, 5)), 2)
     with pytest.raises(ValueError, match="subpixel.*2-D"):
         mvt.subpixel(np.zeros(5))
+
+
+def test_imatch_fft_path_agrees_with_direct(backend):
+    from mvt.matching.similarity import _DIRECT_MAX, _zncc_search_fft
+
+    rng = np.random.default_rng(9)
+    im = rng.random((200, 200)) * 255
+    t = im[80:111, 70:101].copy()
+    t -= t.mean()
+    region = np.ascontiguousarray(im[40:160, 30:150])
+    ny, nx = 120 - 30, 120 - 30
+    assert ny * nx * t.size > _DIRECT_MAX  # a search of this size takes the FFT path
+    k = load("_match", backend)
+    tss = float((t * t).sum())
+    direct = k.zncc_search(t, tss, region, ny, nx)
+    fft = _zncc_search_fft(k, t, tss, region)
+    np.testing.assert_allclose(fft, direct, atol=1e-12)
+    # both backends normalise identically
+    num = np.ascontiguousarray(direct * 0 + rng.random(direct.shape))
+    assert np.array_equal(k.zncc_normalise(num, tss, region, 31, 31),
+                          load("_match", "python").zncc_normalise(num, tss, region, 31, 31))
+    # and through imatch: a large search recovers the shift
+    shifted = np.roll(im, (-9, 14), axis=(0, 1))
+    xm, s = mvt.imatch(im, shifted, 100, 100, 15, 40)
+    assert xm[:2].tolist() == [14, -9] and s.shape == (81, 81)
+    assert xm[2] == pytest.approx(1.0, abs=1e-9)

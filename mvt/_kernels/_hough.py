@@ -17,18 +17,19 @@ def hough_vote(x, y, w, costh, sinth, dmin, dinc, nd):
     the ``(nd, nth)`` float64 accumulator, rows offset, columns angle.
     """
     nth = costh.shape[0]
-    h = np.zeros((nd, nth))
-    for i in range(x.shape[0]):
-        xi = x[i]
-        yi = y[i]
-        wi = w[i]
-        for k in range(nth):
-            t = (yi * costh[k] + xi * sinth[k] - dmin) / dinc
-            if t > -0.5:  # round(t) >= 0; round(-0.5) = -1 is dropped
-                f = np.floor(t)
-                r = int(f)
-                if t - f >= 0.5:  # exact half-away rounding (t + 0.5 can round up)
+    n = x.shape[0]
+    # angle-major: each angle's votes go to one contiguous row of the transposed accumulator
+    ht = np.zeros((nth, nd))
+    t = np.empty(n)
+    for k in range(nth):
+        t[:] = (y * costh[k] + x * sinth[k] - dmin) / dinc
+        row = ht[k]
+        for i in range(n):
+            ti = t[i]
+            if ti > -0.5:  # round(ti) >= 0; round(-0.5) = -1 is dropped
+                r = int(ti)  # truncation: floor for ti >= 0, and 0 for -0.5 < ti < 0
+                if ti - r >= 0.5:  # exact half-away rounding (ti + 0.5 can round up)
                     r += 1
                 if r < nd:
-                    h[r, k] += wi
-    return h
+                    row[r] += w[i]
+    return ht.T.copy()

@@ -135,6 +135,25 @@ def isimilarity(im1: Any, im2: Any, c1: Any, c2: Any, w: int) -> float:
     return zncc(a[y1 - w:y1 + w + 1, x1 - w:x1 + w + 1], b[y2 - w:y2 + w + 1, x2 - w:x2 + w + 1])
 
 
+# Up to this many multiply-adds (offsets x template pixels) the direct sum of the kernel is
+# quicker; beyond it the correlation is done with FFTs, O(region log region) instead.
+_DIRECT_MAX = 1 << 18
+
+
+def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray) -> np.ndarray:
+    """The same scores as the kernel ``_match.zncc_search``, with the correlation ``sum(t q)``
+    at every offset computed by FFT; the kernel normalises it with running sums."""
+    from scipy import fft
+
+    th, tw = t.shape
+    rh, rw = region.shape
+    shape = [fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)]
+    # circular correlation of a zero-padded region: rows th-1.. of the result are the valid part
+    full = fft.irfft2(fft.rfft2(region, shape) * fft.rfft2(t[::-1, ::-1], shape), shape)
+    num = np.ascontiguousarray(full[th - 1:rh, tw - 1:rw])
+    return kern.zncc_normalise(num, tss, region, np.int64(th), np.int64(tw))
+
+
 class MatchResult(NamedTuple):
     """The result of :func:`imatch`."""
 
@@ -232,8 +251,12 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if tss <= 1e-12 * max(float(np.sum(a[y - w2:y + w2 + 1, x - w2:x + w2 + 1] ** 2.0)), 1e-300):
         tss = 0.0  # a constant template: no ZNCC anywhere
     ny, nx = ymax - ymin + 1, xmax - xmin + 1
-    s = load("_match").zncc_search(t, tss, np.ascontiguousarray(region), np.int64(ny),
-                                   np.int64(nx))
+    kern = load("_match")
+    region = np.ascontiguousarray(region)
+    if ny * nx * t.size <= _DIRECT_MAX:
+        s = kern.zncc_search(t, tss, region, np.int64(ny), np.int64(nx))
+    else:
+        s = _zncc_search_fft(kern, t, tss, region)
     np.clip(s, -1.0, 1.0, out=s)
     k = int(np.argmax(s.T))  # first maximum with dx slowest, as Release 2's loops
     j, i = divmod(k, ny)
