@@ -1,7 +1,8 @@
 """Every reader against bad input: a mutation corpus built from valid files, and hypothesis.
 
 Readers: PNM (loadpgm/loadppm), INRIMAGE (loadinr), YUV4MPEG2 (yuvopen/yuvread), the image
-body of an HTTP response (webcam's decoder) and an MJPEG multipart stream.
+body of an HTTP response (webcam's decoder), an MJPEG multipart stream, and the PBM/PAM output
+of a pnmfilt filter.
 
 For each one, ``MVT_FUZZ_EXAMPLES`` mutated inputs (10,000 in ``make test``; ``make fuzz``
 sets 200,000) are fed to the reader at byte level. The rule: a reader either returns a whole,
@@ -27,7 +28,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import mvt
-from mvt.io import FormatError, inr, netcam, pnm, yuv
+from mvt.io import FormatError, filter, inr, netcam, pnm, yuv
 
 pytestmark = pytest.mark.fuzz
 
@@ -41,6 +42,16 @@ def read_pnm(data: bytes) -> None:
     im = pnm._decode(data, "<fuzz>")[0]
     assert im.dtype in (np.uint8, np.uint16) and im.ndim in (2, 3)
     assert im.nbytes <= 2 * len(data)
+
+
+def read_bitmap(data: bytes) -> None:
+    """What pnmfilt reads from a filter besides PGM/PPM: PBM (P1, P4) and PAM (P7)."""
+    decode = filter._decode_pam if data[:3] == b"P7\n" else filter._decode_pbm
+    if data[:2] not in (b"P1", b"P4", b"P7"):
+        return
+    im = decode(data, "<fuzz>")
+    assert im.ndim in (2, 3) and im.dtype in (bool, np.uint8, np.uint16)
+    assert im.size <= 8 * len(data) + 8  # P4 packs 8 pixels in a byte
 
 
 def read_inr(data: bytes) -> None:
@@ -119,11 +130,18 @@ def corpus(tmp_path_factory) -> dict[str, list[bytes]]:
               + b"--frame--\r\n",
               b"".join(b"--frame\r\nContent-Type: image/jpeg\r\n\r\n" + j + b"\r\n"
                        for j in jpegs[:2]) + b"--frame--\r\n"]
-    return {"pnm": pnms, "inr": inrs, "yuv": yuvs, "image": images, "mjpeg": mjpegs}
+    bitmaps = [b"P4\n# bitmap\n10 2\n" + bytes([0b10100000, 0b01000000, 0xFF, 0xC0]),
+               b"P1\n3 2\n1 0 1\n001\n",
+               b"P7\nWIDTH 3\nHEIGHT 1\nDEPTH 1\nMAXVAL 1\nTUPLTYPE BLACKANDWHITE\nENDHDR\n"
+               + bytes([1, 0, 1]),
+               b"P7\nWIDTH 2\nHEIGHT 1\nDEPTH 4\nMAXVAL 65535\nTUPLTYPE RGB_ALPHA\nENDHDR\n"
+               + bytes(16)]
+    return {"pnm": pnms, "inr": inrs, "yuv": yuvs, "image": images, "mjpeg": mjpegs,
+            "bitmap": bitmaps}
 
 
 READERS = {"pnm": read_pnm, "inr": read_inr, "yuv": read_yuv, "image": read_image,
-           "mjpeg": read_mjpeg}
+           "mjpeg": read_mjpeg, "bitmap": read_bitmap}
 
 _NUMBER = re.compile(rb"\d+")
 _NASTY_NUMBERS = [b"0", b"-1", b"-99999", b"4294967296", b"18446744073709551617",

@@ -31,6 +31,10 @@ FILTER = textwrap.dedent("""
         sys.exit(0)
     if mode == "nothing":
         sys.exit(0)
+    if mode == "emit":  # write the bytes given (as a Python literal) on the command line
+        import ast
+        sys.stdout.buffer.write(ast.literal_eval(sys.argv[2]))
+        sys.exit(0)
     if mode == "args":
         sys.stdout.buffer.write(("P2\\n%d 1\\n255\\n" % (len(sys.argv) - 2)).encode()
                                 + " ".join(str(len(a)) for a in sys.argv[2:]).encode() + b"\\n")
@@ -109,6 +113,47 @@ def test_output_that_is_not_pnm(flipper):
         mvt.pnmfilt(np.zeros((2, 2), np.uint8), flipper + ["nothing"])
 
 
+@pytest.mark.parametrize("output, expected", [
+    # PBM: 1 is black; the result is True where white. P4 packs 8 pixels a byte, rows padded.
+    (b"P4\n# bitmap\n10 2\n" + bytes([0b10100000, 0b01000000, 0b11111111, 0b11000000]),
+     [[0, 1, 0, 1, 1, 1, 1, 1, 1, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]]),
+    (b"P1\n3 2\n1 0 1\n001\n", [[0, 1, 0], [1, 1, 0]]),
+    # PAM: BLACKANDWHITE 1 is white
+    (b"P7\nWIDTH 3\nHEIGHT 1\nDEPTH 1\nMAXVAL 1\nTUPLTYPE BLACKANDWHITE\nENDHDR\n"
+     + bytes([1, 0, 1]), [[1, 0, 1]]),
+])
+def test_bitmap_output_is_bool_white_true(flipper, output, expected):
+    out = mvt.pnmfilt(np.zeros((1, 1), np.uint8), flipper + ["emit", repr(output)])
+    assert out.dtype == bool
+    np.testing.assert_array_equal(out, np.array(expected, bool))
+
+
+def test_pam_output(flipper):
+    rgba = (b"P7\nWIDTH 2\nHEIGHT 1\nDEPTH 4\nMAXVAL 65535\nTUPLTYPE RGB_ALPHA\nENDHDR\n"
+            + np.array([1, 2, 3, 65535, 400, 500, 600, 0], ">u2").tobytes())
+    out = mvt.pnmfilt(np.zeros((1, 1), np.uint8), flipper + ["emit", repr(rgba)])
+    assert out.dtype == np.uint16
+    np.testing.assert_array_equal(out, [[[1, 2, 3], [400, 500, 600]]])  # alpha dropped
+    grey = b"P7\nWIDTH 2\nHEIGHT 2\nDEPTH 1\nMAXVAL 255\nTUPLTYPE GRAYSCALE\nENDHDR\n" + \
+        bytes([9, 8, 7, 6])
+    np.testing.assert_array_equal(mvt.pnmfilt(np.zeros((1, 1)), flipper + ["emit", repr(grey)]),
+                                  np.array([[9, 8], [7, 6]], np.uint8))
+
+
+@pytest.mark.parametrize("output, match", [
+    (b"P4\n10 2\n\x00", "raster truncated"),
+    (b"P1\n3 2\n1 0 1\n0", "raster truncated: 4 of 6"),
+    (b"P4\n0 2\n", "width must be a positive"),
+    (b"P7\nWIDTH 2\nHEIGHT 1\nDEPTH 1\nMAXVAL 255\n", "ENDHDR"),
+    (b"P7\nWIDTH x\nHEIGHT 1\nDEPTH 1\nMAXVAL 255\nENDHDR\n", "WIDTH must be a positive"),
+    (b"P7\nWIDTH 2\nHEIGHT 1\nDEPTH 9\nMAXVAL 255\nENDHDR\n", "unsupported PAM"),
+    (b"P7\nWIDTH 2\nHEIGHT 9\nDEPTH 1\nMAXVAL 255\nENDHDR\n\x00", "raster truncated"),
+])
+def test_malformed_bitmap_and_pam_output(flipper, output, match):
+    with pytest.raises(FormatError, match=match):
+        mvt.pnmfilt(np.zeros((1, 1), np.uint8), flipper + ["emit", repr(output)])
+
+
 def test_missing_program():
     with pytest.raises(FileNotFoundError, match="program 'no-such-pnm-tool' not found"):
         mvt.pnmfilt(np.zeros((2, 2), np.uint8), "no-such-pnm-tool -x")
@@ -144,6 +189,18 @@ def test_netpbm_pamflip():
     np.testing.assert_array_equal(mvt.pnmfilt(rgb, "pamflip -tb"), rgb[::-1])
     deep = (np.arange(12, dtype=np.uint16) * 5000).reshape(3, 4)
     np.testing.assert_array_equal(mvt.pnmfilt(deep, "pamflip -lr"), deep[:, ::-1])
+
+
+@pytest.mark.skipif(shutil.which("pamthreshold") is None, reason="netpbm not installed")
+def test_netpbm_thresholds_give_bool_images():
+    im = mvt.loadpgm(mvt._data.data_path("coins.pgm"))
+    expected = im >= 128  # threshold 0.5 of maxval 255: 127.5
+    np.testing.assert_array_equal(mvt.pnmfilt(im, "pamthreshold -simple -threshold 0.5"),
+                                  expected)  # PAM BLACKANDWHITE
+    np.testing.assert_array_equal(mvt.pnmfilt(im, "pgmtopbm -threshold -value 0.5"),
+                                  expected)  # raw PBM
+    np.testing.assert_array_equal(mvt.pnmfilt(im, "pgmtopbm -threshold -value 0.5 -plain"),
+                                  expected)  # plain PBM
 
 
 @pytest.mark.skipif(shutil.which("pnmrotate") is None, reason="netpbm not installed")

@@ -33,6 +33,95 @@ def _pnm_bytes(im: np.ndarray) -> bytes:
     return header + raster.tobytes()
 
 
+_SPACE = b" \t\n\v\f\r"
+
+
+def _decode_pbm(data: bytes, name: str) -> np.ndarray:
+    """A PBM bitmap (P1 plain, P4 raw) as a bool image, True where the bitmap is white (0)."""
+    pos, fields = 2, []
+    n = len(data)
+    while len(fields) < 2:
+        while pos < n and (data[pos] in _SPACE or data[pos] == 35):
+            if data[pos] == 35:  # a comment to the end of the line
+                while pos < n and data[pos] not in b"\r\n":
+                    pos += 1
+            else:
+                pos += 1
+        start = pos
+        while pos < n and 48 <= data[pos] <= 57 and pos - start <= 10:
+            pos += 1
+        if pos == start or pos - start > 10 or int(data[start:pos]) == 0:
+            raise FormatError(name, start, f"the PBM {('width', 'height')[len(fields)]} must "
+                                           f"be a positive integer, got {data[start:start + 12]!r}")
+        fields.append(int(data[start:pos]))
+    width, height = fields
+    if pos >= n or data[pos] not in _SPACE:
+        raise FormatError(name, pos, "expected whitespace after the PBM header")
+    pos += 1
+    if data[:2] == b"P4":
+        stride = -(-width // 8)
+        if stride * height > n - pos:
+            raise FormatError(name, n, f"raster truncated: a {width}x{height} PBM needs "
+                                       f"{stride * height} bytes, the output has {n - pos}")
+        rows = np.frombuffer(data, np.uint8, stride * height, pos).reshape(height, stride)
+        bits = np.unpackbits(rows, axis=1)[:, :width]
+    else:
+        if width * height > n - pos:
+            raise FormatError(name, n, f"raster truncated: a {width}x{height} PBM needs "
+                                       f"{width * height} samples")
+        raw = np.frombuffer(data, np.uint8, offset=pos)
+        digits = raw[(raw == 48) | (raw == 49)]  # separators (and comments) carry no 0/1 bits
+        if digits.size < width * height:
+            raise FormatError(name, n, f"raster truncated: {digits.size} of "
+                                       f"{width * height} PBM samples")
+        bits = (digits[:width * height] - 48).reshape(height, width)
+    return bits == 0
+
+
+def _decode_pam(data: bytes, name: str) -> np.ndarray:
+    """A PAM image (P7), the output of the newer Netpbm ``pam*`` programs.
+
+    GRAYSCALE and RGB tuples give uint8/uint16 images as PGM/PPM do; an alpha channel is
+    dropped; BLACKANDWHITE (maxval 1) gives a bool image, True for white.
+    """
+    end = data.find(b"\nENDHDR\n", 0, 4096)
+    if end < 0:
+        raise FormatError(name, 0, "a PAM header must end with an ENDHDR line within 4096 "
+                                   "bytes")
+    fields: dict[bytes, bytes] = {}
+    pos = 3
+    for line in data[3:end].split(b"\n"):
+        words = line.split(None, 1)
+        if words and not words[0].startswith(b"#"):
+            fields[words[0]] = words[1].strip() if len(words) > 1 else b""
+        pos += len(line) + 1
+    values = {}
+    for key in (b"WIDTH", b"HEIGHT", b"DEPTH", b"MAXVAL"):
+        text = fields.get(key, b"")
+        if not text.isdigit() or len(text) > 10 or int(text) == 0:
+            raise FormatError(name, 0, f"the PAM header's {key.decode()} must be a positive "
+                                       f"integer, got {text[:12]!r}")
+        values[key] = int(text)
+    width, height, depth, maxval = (values[k] for k in (b"WIDTH", b"HEIGHT", b"DEPTH",
+                                                          b"MAXVAL"))
+    if maxval > 65535 or depth > 4:
+        raise FormatError(name, 0, f"unsupported PAM: DEPTH {depth}, MAXVAL {maxval} (expected "
+                                   "DEPTH 1 to 4, MAXVAL up to 65535)")
+    start = end + len(b"\nENDHDR\n")
+    size = 1 if maxval < 256 else 2
+    count = width * height * depth
+    if count * size > len(data) - start:
+        raise FormatError(name, len(data), f"raster truncated: a {width}x{height}x{depth} PAM "
+                                           f"needs {count * size} bytes, the output has "
+                                           f"{len(data) - start}")
+    samples = np.frombuffer(data, ">u2" if size == 2 else np.uint8, count, start)
+    im = samples.astype(np.uint16 if size == 2 else np.uint8).reshape(height, width, depth)
+    im = im[..., :3] if depth >= 3 else im[..., 0]
+    if fields.get(b"TUPLTYPE", b"").startswith(b"BLACKANDWHITE") and maxval == 1:
+        return im > 0
+    return np.ascontiguousarray(im)
+
+
 def _command(cmd: Any) -> list[str]:
     if isinstance(cmd, str):
         try:
@@ -72,8 +161,11 @@ def pnmfilt(im: Any, cmd: str | Sequence[str], *, timeout: float = 30.0) -> np.n
     Returns
     -------
     (H2, W2) or (H2, W2, 3) ndarray
-        The program's output image (a PGM or PPM, plain or raw), uint8 when its maxval is below
-        256, else uint16.
+        The program's output image: a PGM or PPM (plain or raw) as uint8 when its maxval is
+        below 256, else uint16; a PBM bitmap (e.g. from ``pgmtopbm``) as bool, True where
+        the bitmap is white (PBM's 0), so that it shows as the intensity it stands for; a PAM
+        image (from the ``pam*`` programs) likewise, an alpha channel dropped and a
+        BLACKANDWHITE one as bool (True for white).
 
     Raises
     ------
@@ -84,7 +176,8 @@ def pnmfilt(im: Any, cmd: str | Sequence[str], *, timeout: float = 30.0) -> np.n
     RuntimeError
         If it exits with a non-zero status; the message quotes its standard error.
     mvt.io.FormatError
-        If its output is not a PGM or PPM image (the file name in the message is the command).
+        If its output is not a PBM, PGM, PPM or PAM image (the file name in the message is the
+        command).
 
     Notes
     -----
@@ -136,4 +229,8 @@ def pnmfilt(im: Any, cmd: str | Sequence[str], *, timeout: float = 30.0) -> np.n
     if not result.stdout:
         raise FormatError(name, 0, "the program wrote nothing on its standard output"
                           + (f"; its stderr: {err[:_STDERR_SHOWN]}" if err else ""))
+    if result.stdout[:2] in (b"P1", b"P4"):
+        return _decode_pbm(result.stdout, name)
+    if result.stdout[:3] == b"P7\n":
+        return _decode_pam(result.stdout, name)
     return _decode(result.stdout, name)[0]
