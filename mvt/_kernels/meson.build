@@ -13,6 +13,8 @@ kernels = [
   '_morph',
   '_rank',
   '_colour',
+  '_regions',
+  '_moments',
 ]
 
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')

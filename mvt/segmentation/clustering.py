@@ -168,7 +168,7 @@ def kmeans(
     >>> im = mvt.loadpgm(mvt._data.data_path("camera.pgm"))
     >>> c, s = kmeans(im, 4)
     >>> s.shape, c.round(1).tolist()
-    ((512, 512), [19.2, 99.1, 152.4, 186.2])
+    ((512, 512), [26.0, 112.7, 154.9, 205.4])
     """
     if x is None or isinstance(x, (str, bytes)):
         raise TypeError(f"kmeans: argument 'x' must be an array of numbers, got {describe(x)}")

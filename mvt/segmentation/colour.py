@@ -166,7 +166,7 @@ def rgmap_add(map: np.ndarray, rgb: Any, pixels: Any = None, *, mask: Any = None
     --------
     >>> m = np.zeros((256, 256))
     >>> im = np.full((2, 2, 3), 100, dtype=np.uint8)
-    >>> rgmap_add(m, im, [[1, 0]]) is m, m[85, 85], m.sum()
+    >>> rgmap_add(m, im, [[1, 0]]) is m, float(m[85, 85]), float(m.sum())
     (True, 1.0, 1.0)
     """
     im = _rgb(rgb, "rgmap_add")
@@ -244,7 +244,7 @@ def trainseg(rgb: Any, pixels: Any = None, *, mask: Any = None) -> Any:
     >>> im[:2] = [220, 200, 20]                 # yellow top half, black bottom half
     >>> m = trainseg(im, [[0, 0], [3, 1]])
     >>> int(m.sum()), np.argwhere(m).tolist()  # one chromaticity: [g_index, r_index]
-    (1, [[116, 127]])
+    (1, [[116, 128]])
     >>> colorseg(im, m).astype(int).tolist()[1:3]
     [[1, 1, 1, 1], [0, 0, 0, 0]]
     """

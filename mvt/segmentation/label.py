@@ -104,9 +104,11 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
     mvt labels exactly and uses the definition above (``docs/differences-from-r2.md``). The labels
     are an int32 image (Release 2: double).
 
-    The work is two passes of a compiled union-find scan (union by smallest label, so each set's
-    root is its first pixel) plus one pass that builds the region adjacency graph, whose
-    dominator tree is computed with the iterative algorithm of Cooper, Harvey and Kennedy.
+    The work is a compiled raster scan that gives provisional labels and records the pairs of
+    labels it joins, a union-find over those pairs (the root of each set is its smallest label,
+    that of its first pixel) and a relabelling pass, then the region adjacency graph (pairs of different
+    labels of adjacent pixels, found with NumPy), whose dominator tree is computed in compiled
+    code with the iterative algorithm of Cooper, Harvey and Kennedy.
 
     References
     ----------
@@ -131,8 +133,8 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
            [1, 1, 2, 1, 1, 1],
            [1, 1, 1, 1, 1, 1],
            [1, 1, 1, 1, 3, 1]], dtype=int32)
-    >>> (L == 2).sum()
-    1
+    >>> np.argwhere(L == 2).tolist()      # the pixels of region 2
+    [[2, 2]]
     """
     im = check_image(im, "ilabel", ndim=(2,))
     connect = _check_connect(connect, "ilabel")
@@ -143,6 +145,29 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
                          f"got {describe(im)}")
     from .._kernels import load
 
-    labels, n = load("_label", backend).label(_as_kernel_image(im), connect)
-    parents = load("_regions", backend).enclosure(labels, int(n), connect)[1:]
+    h, w = im.shape
+    k = load("_label", backend)
+    scan = k.label8 if connect == 8 else k.label4
+    flat, n, pa, pb, m = scan(_as_kernel_image(im).ravel(), h, w)
+    n = k.resolve(flat, n, pa, pb, m)  # relabels flat in place
+    labels = flat.reshape(h, w)
+    pa, pb = _adjacent_pairs(labels, connect)
+    parents = load("_regions", backend).enclosure(pa, pb, int(n))[1:]
     return Labels(labels, int(n), parents)
+
+
+def _adjacent_pairs(labels: np.ndarray, connect: int) -> tuple[np.ndarray, np.ndarray]:
+    """The region adjacency graph as pairs: different labels of adjacent pixels, plus
+    ``(0, label)`` for every label on the border (0 is the outside of the image)."""
+    pa, pb = [], []
+    shifts = [(labels[:, :-1], labels[:, 1:]), (labels[:-1, :], labels[1:, :])]
+    if connect == 8:
+        shifts += [(labels[:-1, :-1], labels[1:, 1:]), (labels[:-1, 1:], labels[1:, :-1])]
+    for a, b in shifts:
+        differ = a != b
+        pa.append(a[differ])
+        pb.append(b[differ])
+    border = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
+    pa.append(np.zeros(border.size, np.int32))
+    pb.append(border)
+    return (np.concatenate(pa).astype(np.int64), np.concatenate(pb).astype(np.int64))
