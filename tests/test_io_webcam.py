@@ -108,6 +108,25 @@ class Handler(BaseHTTPRequestHandler):
             self.multipart([JPEGS[0], b"this is not a jpeg"])
         elif path == "/mjpeg-nomarker":
             self.multipart(JPEGS[:2], close_marker=False)
+        elif path in ("/chunked", "/chunked-cut"):
+            body = STILLS["/still.png"][1]
+            self.send_response(200)
+            self.send_header("Content-Type", "image/png")
+            self.send_header("Transfer-Encoding", "chunked")
+            self.send_header("Connection", "close")
+            self.end_headers()
+            out = b"".join(b"%x\r\n" % len(body[k:k + 500]) + body[k:k + 500] + b"\r\n"
+                           for k in range(0, len(body), 500)) + b"0\r\n\r\n"
+            self.wfile.write(out if path == "/chunked" else out[: len(out) // 2])
+            self.close_connection = True
+        elif path == "/mjpeg-stall":
+            self.send_response(200)
+            self.send_header("Content-Type", "multipart/x-mixed-replace; boundary=frame")
+            self.end_headers()
+            self.wfile.write(b"--frame\r\nContent-Length: %d\r\n\r\n" % len(JPEGS[0])
+                             + JPEGS[0] + b"\r\n")
+            self.wfile.flush()
+            time.sleep(3)
         elif path == "/slow":
             time.sleep(3)
             self.send_body("image/png", STILLS["/still.png"][1])
@@ -264,6 +283,21 @@ def test_truncated_body(server):
     with pytest.raises(FormatError, match=f"truncated: {n // 2} of the {n} bytes") as info:
         mvt.webcam(server + "/truncated")
     assert info.value.offset == n // 2
+
+
+def test_chunked_transfer(server):
+    np.testing.assert_array_equal(mvt.webcam(server + "/chunked"), RGB)
+    with pytest.raises(FormatError, match="truncated"):
+        mvt.webcam(server + "/chunked-cut")
+
+
+def test_stalled_mjpeg_stream_times_out_per_frame(server):
+    with mvt.webcam(server + "/mjpeg-stall", stream=True, timeout=0.5) as frames:
+        assert frames.read().shape == RGB.shape
+        t0 = time.monotonic()
+        with pytest.raises(TimeoutError, match="frame 1 did not arrive within 0.5 s"):
+            frames.read()
+        assert time.monotonic() - t0 < 2.5
 
 
 def test_not_an_image_says_what_it_was(server):
