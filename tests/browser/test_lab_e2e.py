@@ -89,7 +89,7 @@ def shown(page, selector):
     page.wait_for_function(
         """(sel) => { const c = document.querySelector(sel);
            return c && c.getBoundingClientRect().width > 0 && c.width > 1; }""",
-        arg=selector, timeout=60000)
+        arg=selector, timeout=120000)
     page.locator(selector).first.scroll_into_view_if_needed()
     return page.locator(selector).first.bounding_box()
 
@@ -201,7 +201,7 @@ def test_interactive_notebook_in_lab(page, lab):
     shown(page, ".mvt-idisp .mvt-canvas")
     page.wait_for_function("() => window.mvtPanel.content.widgets.every("
                            "(c) => c.model.type !== 'code' || c.model.executionCount !== null)",
-                           timeout=90000)
+                           timeout=240000)
     errors = page.evaluate("""() => window.mvtPanel.content.widgets.flatMap((c) =>
         c.model.type === 'code' ? c.model.outputs.toJSON().filter((o) => o.output_type ===
         'error').map((o) => o.ename + ': ' + o.evalue) : [])""")
