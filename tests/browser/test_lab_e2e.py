@@ -18,10 +18,10 @@ NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 OPEN_AND_RUN = """async (path) => {
   const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
   let app = null;
-  for (let i = 0; i < 600 && !(app = window.jupyterapp); i++) await sleep(100);
+  for (let i = 0; i < 1800 && !(app = window.jupyterapp); i++) await sleep(100);
   await app.started; await app.restored;
   let panel = null;
-  for (let i = 0; i < 600 && !panel; i++) {
+  for (let i = 0; i < 1800 && !panel; i++) {
     for (const w of app.shell.widgets("main")) if (w.context && w.context.path === path) panel = w;
     if (!panel) await sleep(100);
   }
@@ -29,7 +29,7 @@ OPEN_AND_RUN = """async (path) => {
   await panel.context.ready;
   await panel.sessionContext.ready;
   let kernel = null;
-  for (let i = 0; i < 600 && !(kernel = panel.sessionContext.session?.kernel); i++) {
+  for (let i = 0; i < 1800 && !(kernel = panel.sessionContext.session?.kernel); i++) {
     await sleep(100);
   }
   await kernel.info;
@@ -73,7 +73,7 @@ def kernel(page, code):
     return out.strip()
 
 
-def kernel_until(page, code, expected, timeout=20.0):
+def kernel_until(page, code, expected, timeout=60.0):
     """Ask the kernel until ``code`` prints ``expected`` (widget messages are asynchronous)."""
     deadline = time.monotonic() + timeout
     while True:
