@@ -71,7 +71,8 @@ def harris_separable(im, kc, kr, g, k, harris):
     planes, each ``(H, W)`` float64; the same numbers, up to rounding order, as
     :func:`conv_cols`, :func:`conv_rows` and :func:`strength` applied in turn. The image is
     processed in bands of rows so that the intermediates stay in the cache; each band
-    recomputes the few products rows its smoothing needs above and below it.
+    recomputes the few products rows its smoothing needs above and below it. Every inner loop
+    runs along a row (contiguous, vectorisable).
     """
     P = im.shape[0]
     n = im.shape[1]
@@ -83,6 +84,8 @@ def harris_separable(im, kc, kr, g, k, harris):
     rows = band + 2 * cg
     tc = np.zeros(m)
     tr = np.zeros(m)
+    ix = np.zeros(m)
+    iy = np.zeros(m)
     A = np.zeros((rows, m))
     B = np.zeros((rows, m))
     X = np.zeros((rows, m))
@@ -97,78 +100,78 @@ def harris_separable(im, kc, kr, g, k, harris):
         r1 = min(r0 + band, n)
         p0 = max(r0 - cg, 0)
         p1 = min(r1 + cg, n)
-        for i in range(p1 - p0):
-            for q in range(m):
-                A[i, q] = 0.0
-                B[i, q] = 0.0
-                X[i, q] = 0.0
+        A[:p1 - p0] = 0.0
+        B[:p1 - p0] = 0.0
+        X[:p1 - p0] = 0.0
         # the gradient products of rows p0..p1-1, summed over the planes
         for p in range(P):
             for i in range(p0, p1):
+                _col_at(im[p], i, kc, cc, n, tc)
+                _col_at(im[p], i, kr, cr, n, tr)
+                _row_conv(tc, kr, cr, m, ix)
+                _row_conv(tr, kc, cc, m, iy)
+                ia = A[i - p0]
+                ib = B[i - p0]
+                ixx = X[i - p0]
                 for q in range(m):
-                    tc[q] = 0.0
-                    tr[q] = 0.0
-                for j in range(kc.shape[0]):
-                    src = i + cc - j
-                    if 0 <= src < n:
-                        kj = kc[j]
-                        for q in range(m):
-                            tc[q] += kj * im[p, src, q]
-                for j in range(kr.shape[0]):
-                    src = i + cr - j
-                    if 0 <= src < n:
-                        kj = kr[j]
-                        for q in range(m):
-                            tr[q] += kj * im[p, src, q]
-                for q in range(m):
-                    ix = _vec_at(tc, q, kr, cr, m)
-                    iy = _vec_at(tr, q, kc, cc, m)
-                    A[i - p0, q] += ix * ix
-                    B[i - p0, q] += iy * iy
-                    X[i - p0, q] += ix * iy
+                    ia[q] += ix[q] * ix[q]
+                    ib[q] += iy[q] * iy[q]
+                    ixx[q] += ix[q] * iy[q]
         # smoothing (down the columns, then along the rows) and the strength of rows r0..r1-1
         for i in range(r0, r1):
-            for q in range(m):
-                va[q] = 0.0
-                vb[q] = 0.0
-                vx[q] = 0.0
+            va[:] = 0.0
+            vb[:] = 0.0
+            vx[:] = 0.0
             for j in range(g.shape[0]):
                 src = i + cg - j
                 if 0 <= src < n:
                     gj = g[j]
+                    sa_ = A[src - p0]
+                    sb_ = B[src - p0]
+                    sx_ = X[src - p0]
                     for q in range(m):
-                        va[q] += gj * A[src - p0, q]
-                        vb[q] += gj * B[src - p0, q]
-                        vx[q] += gj * X[src - p0, q]
+                        va[q] += gj * sa_[q]
+                        vb[q] += gj * sb_[q]
+                        vx[q] += gj * sx_[q]
+            ai = a[i]
+            bi = b[i]
+            ci = c[i]
+            _row_conv(va, g, cg, m, ai)
+            _row_conv(vb, g, cg, m, bi)
+            _row_conv(vx, g, cg, m, ci)
+            Ci = C[i]
             for q in range(m):
-                sa = _vec_at(va, q, g, cg, m)
-                sb = _vec_at(vb, q, g, cg, m)
-                sx = _vec_at(vx, q, g, cg, m)
-                a[i, q] = sa
-                b[i, q] = sb
-                c[i, q] = sx
-                det = sa * sb - sx * sx
-                t = sa + sb
+                det = ai[q] * bi[q] - ci[q] * ci[q]
+                t = ai[q] + bi[q]
                 if harris:
-                    C[i, q] = det - k * t * t
+                    Ci[q] = det - k * t * t
                 elif t != 0.0:
-                    C[i, q] = det / t
+                    Ci[q] = det / t
     return C, a, b, c
 
 
-def _vec_at(v, q, k, c, m):
-    """``sum_j k[j] v[q + c - j]`` with zeros outside ``0..m-1``."""
-    s = 0.0
-    L = k.shape[0]
-    if q + c - L + 1 >= 0 and q + c < m:
-        for j in range(L):
-            s += k[j] * v[q + c - j]
-    else:
-        for j in range(L):
-            src = q + c - j
-            if 0 <= src < m:
-                s += k[j] * v[src]
-    return s
+def _col_at(img, i, k, c, n, out):
+    """``out[q] = sum_j k[j] img[i + c - j, q]`` with zeros outside rows ``0..n-1``."""
+    out[:] = 0.0
+    for j in range(k.shape[0]):
+        src = i + c - j
+        if 0 <= src < n:
+            kj = k[j]
+            row = img[src]
+            for q in range(out.shape[0]):
+                out[q] += kj * row[q]
+
+
+def _row_conv(v, k, c, m, out):
+    """``out[q] = sum_j k[j] v[q + c - j]`` with zeros outside ``0..m-1``."""
+    out[:] = 0.0
+    for j in range(k.shape[0]):
+        off = c - j
+        lo = max(0, -off)
+        hi = min(m, m - off)
+        kj = k[j]
+        for q in range(lo, hi):
+            out[q] += kj * v[q + off]
 
 
 def strength(a, b, c, k, harris):
