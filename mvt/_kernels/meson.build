@@ -13,6 +13,7 @@ kernels = [
   '_morph',
   '_rank',
   '_colour',
+  '_label',
   '_regions',
   '_moments',
 ]

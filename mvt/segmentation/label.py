@@ -34,13 +34,9 @@ def _check_connect(connect: Any, func: str) -> int:
 
 
 def _as_kernel_image(im: np.ndarray) -> np.ndarray:
-    """The image as uint8 or int64 (the kernel's dtypes), with the same equality of pixels."""
+    """The image as int64 codes (the kernel's dtype) that are equal exactly when the pixels are."""
     kind, size = im.dtype.kind, im.dtype.itemsize
-    if kind == "b":
-        return np.ascontiguousarray(im).view(np.uint8)
-    if kind == "u" and size == 1:
-        return np.ascontiguousarray(im)
-    if kind in "iu" and not (kind == "u" and size == 8):
+    if kind in "biu" and not (kind == "u" and size == 8):
         return np.ascontiguousarray(im, dtype=np.int64)
     if kind == "u":
         # uint64 values above 2**63 - 1 do not fit int64: number the distinct values instead
