@@ -216,3 +216,31 @@ def test_ishrink_colour_and_errors():
         mvt.ipyramid(rgb, 1, -1)
     with pytest.raises(ValueError, match="ipyramid: argument 'sigma'"):
         mvt.ipyramid(rgb, -1)
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (2, 5), (9, 7)])
+def test_sobel_kernel_backends_agree(backend, shape):
+    from mvt._kernels import load
+
+    rng = np.random.default_rng(13)
+    p = np.pad(rng.random(shape) * 255, 1)
+    k, ref = load("_sobel", backend), load("_sobel", "python")
+    ih, iv = k.sobel_xy(p)
+    rih, riv = ref.sobel_xy(p)
+    np.testing.assert_array_equal(ih, rih)
+    np.testing.assert_array_equal(iv, riv)
+    np.testing.assert_array_equal(k.sobel_mag(p), ref.sobel_mag(p))
+    np.testing.assert_allclose(k.sobel_mag(p), np.hypot(ih, iv), rtol=1e-15)
+    im = p[1:-1, 1:-1]
+    np.testing.assert_allclose(ih, same(im, -SOBEL_X), atol=1e-10)     # conv2 with sh = -SOBEL_X
+    np.testing.assert_allclose(iv, same(im, -SOBEL_X.T), atol=1e-10)
+
+
+def test_isobel_dtypes():
+    rng = np.random.default_rng(14)
+    im = rng.integers(0, 256, (8, 9))
+    ref = mvt.isobel(im.astype(np.float64))
+    for dtype in (np.uint8, np.uint16, np.int16, np.float32, bool):
+        x = im.astype(dtype)
+        np.testing.assert_allclose(mvt.isobel(x), mvt.isobel(x.astype(np.float64)), atol=1e-9)
+    np.testing.assert_allclose(mvt.isobel(im.astype(np.uint8)), ref, atol=1e-9)

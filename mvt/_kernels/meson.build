@@ -7,6 +7,7 @@ kernels = [
   '_canny',
   '_sepconv',
   '_mono',
+  '_sobel',
   '_hough',
   '_harris',
   '_match',

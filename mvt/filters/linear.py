@@ -204,8 +204,9 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
 
     so a ramp rising by 1 grey level per pixel to the right gives ``ih = 8`` (the Sobel kernel is
     not normalised, as in the manual, OpenCV and SciPy). Outside the image is zero (MATLAB
-    ``conv2(..., 'same')``), so the border rows and columns see an edge against black. The Sobel
-    kernel is separable and runs as 1-D passes.
+    ``conv2(..., 'same')``), so the border rows and columns see an edge against black. The
+    default kernels run as one compiled pass (``mvt/_kernels/_sobel.py``); a user kernel ``Dx``
+    as a 2-D convolution.
 
     References
     ----------
@@ -226,23 +227,28 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
         raise TypeError(f"isobel: argument 'gradients' must be True or False, "
                         f"got {describe(gradients)}")
     if Dx is None:
-        # sh = [1, 2, 1]^T (x) [1, 0, -1] convolved == [-1, 0, 1] correlated along the rows
-        diff, smooth = np.array([1.0, 0.0, -1.0]), np.array([1.0, 2.0, 1.0])
-        ih = separable(im, smooth, diff)
-        iv = separable(im, diff, smooth)
-    else:
-        if Dx is None or isinstance(Dx, (str, bytes)):
-            raise TypeError(f"isobel: argument 'Dx' must be a 2-D kernel, got {describe(Dx)}")
-        k = np.asarray(Dx)
-        if k.dtype.kind not in "biuf":
-            raise TypeError(f"isobel: argument 'Dx' must be a real 2-D kernel, got {describe(k)}")
-        if k.ndim != 2 or k.size == 0:
-            raise ValueError(f"isobel: argument 'Dx' must be a non-empty 2-D kernel, "
-                             f"got {describe(k)}")
-        if not np.all(np.isfinite(k)):
-            raise ValueError("isobel: argument 'Dx' must be finite")
-        ih = conv2(im, k)
-        iv = conv2(im, k.T)
+        # the 3x3 Sobel stencils in one compiled pass over the zero-padded image
+        # (mvt/_kernels/_sobel.py); the magnitude is computed without storing ih and iv
+        from .._kernels import load
+
+        kernel = load("_sobel")
+        padded = np.zeros((im.shape[0] + 2, im.shape[1] + 2))
+        padded[1:-1, 1:-1] = im
+        if not gradients:
+            return kernel.sobel_mag(padded)
+        return SobelGradients(*kernel.sobel_xy(padded))
+    if isinstance(Dx, (str, bytes)):
+        raise TypeError(f"isobel: argument 'Dx' must be a 2-D kernel, got {describe(Dx)}")
+    k = np.asarray(Dx)
+    if k.dtype.kind not in "biuf":
+        raise TypeError(f"isobel: argument 'Dx' must be a real 2-D kernel, got {describe(k)}")
+    if k.ndim != 2 or k.size == 0:
+        raise ValueError(f"isobel: argument 'Dx' must be a non-empty 2-D kernel, "
+                         f"got {describe(k)}")
+    if not np.all(np.isfinite(k)):
+        raise ValueError("isobel: argument 'Dx' must be finite")
+    ih = conv2(im, k)
+    iv = conv2(im, k.T)
     if gradients:
         return SobelGradients(ih, iv)
     np.multiply(ih, ih, out=ih)
