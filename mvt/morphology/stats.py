@@ -63,7 +63,8 @@ def window_sum(a: np.ndarray, se: SE, hout: int, wout: int, backend: str | None)
 
 def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | None,
             func: str) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
-    """(count, mean, [M2, ..., M_order]) over the window of a 2-D plane, all float64.
+    """(count, mean, [M2, ..., M_order]) over the window of a 2-D plane, all float64
+    (``order`` 1: just the count and the mean).
 
     ``Mp`` is the p-th central moment ``sum((v - mean)**p) / count`` (population form).
     """
@@ -85,6 +86,8 @@ def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | Non
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         e = [s / count for s in sums]  # raw moments about c
         mean = e[0]
+        if order == 1:  # the mean alone: a sum of d is accurate, nothing to recompute
+            return count, mean + c, []
         m = [e[1] - mean ** 2]
         if order >= 3:
             m.append(e[2] - 3 * mean * e[1] + 2 * mean ** 3)

@@ -110,7 +110,8 @@ def _fast(plane: np.ndarray, se: SE, kind: str, edge: str, backend: str | None) 
             return lo
         hi = as_float(_rank_plane(plane, se, n // 2 + 1, edge, backend, "iwindow"))
         return (lo + hi) / 2
-    count, mean, m = moments(plane, se, edge, 2, backend, "iwindow")
+    count, mean, m = moments(plane, se, edge, 1 if kind in ("mean", "sum") else 2, backend,
+                             "iwindow")
     if kind == "mean":
         return mean
     if kind == "sum":
