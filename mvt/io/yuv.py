@@ -471,18 +471,54 @@ def _planes(func: str, y: Any, u: Any, v: Any, bits: int):
     return y, u, v, fy, fx, bits
 
 
-def _to_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray, color_range: str, bits: int
-            ) -> np.ndarray:
+_R_CR = 2 * (1 - _KR)
+_G_CB = 2 * _KB * (1 - _KB) / _KG
+_G_CR = 2 * _KR * (1 - _KR) / _KG
+_B_CB = 2 * (1 - _KB)
+
+
+def _scaled(p: np.ndarray, zero: float, scale: float, gain: float, top: int) -> np.ndarray:
+    """``gain * (p - zero) / scale`` in float64; a table look-up for unsigned integer samples
+    (the same arithmetic on each of the ``top + 1`` codes, so the results are identical)."""
+    if p.dtype.kind in "ub" and p.dtype.itemsize <= 2 and (p.size == 0 or int(p.max()) <= top):
+        codes = (np.arange(top + 1, dtype=np.float64) - zero) / scale
+        return (codes if gain == 1 else gain * codes)[p]
+    signal = (p.astype(np.float64) - zero) / scale
+    return signal if gain == 1 else gain * signal
+
+
+def _to_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray, color_range: str, bits: int,
+            fy: int = 1, fx: int = 1) -> np.ndarray:
+    """BT.601 RGB of luma ``y`` and chroma ``u``, ``v``; each chroma sample covers ``fy x fx``
+    luma samples (1 x 1 when ``y`` is already at the chroma resolution)."""
     y0, ys, c0, cs, top = _levels(color_range, bits)
-    luma = (y.astype(np.float64) - y0) / ys
-    cb = (u.astype(np.float64) - c0) / cs
-    cr = (v.astype(np.float64) - c0) / cs
-    rgb = np.empty(y.shape + (3,), np.float64)
-    rgb[..., 0] = luma + 2 * (1 - _KR) * cr
-    rgb[..., 1] = luma - (2 * _KB * (1 - _KB) / _KG) * cb - (2 * _KR * (1 - _KR) / _KG) * cr
-    rgb[..., 2] = luma + 2 * (1 - _KB) * cb
-    out = np.floor(np.clip(rgb, 0.0, 1.0) * top + 0.5)
-    return out.astype(np.uint8 if bits == 8 else np.uint16)
+    rows, cols = y.shape
+    hc, wc = u.shape
+    luma = _scaled(y, y0, ys, 1.0, top)
+    if (hc * fy, wc * fx) != (rows, cols):  # odd sizes: the last chroma block is partial
+        luma = np.pad(luma, ((0, hc * fy - rows), (0, wc * fx - cols)), mode="edge")
+    luma = luma.reshape(hc, fy, wc * fx)
+
+    def term(p: np.ndarray, gain: float) -> np.ndarray:  # repeated along rows, broadcast down
+        t = _scaled(p, c0, cs, gain, top)
+        return (np.repeat(t, fx, axis=1) if fx > 1 else t)[:, None, :]
+
+    out = np.empty((hc, fy, wc * fx, 3), np.uint8 if bits == 8 else np.uint16)
+    plane = np.empty(luma.shape, np.float64)  # one contiguous channel at a time
+    for channel, terms in enumerate((((v, _R_CR, 1),), ((u, _G_CB, -1), (v, _G_CR, -1)),
+                                     ((u, _B_CB, 1),))):
+        plane[...] = luma
+        for p, gain, sign in terms:
+            if sign > 0:
+                plane += term(p, gain)
+            else:
+                plane -= term(p, gain)
+        np.clip(plane, 0.0, 1.0, out=plane)
+        plane *= top
+        plane += 0.5
+        np.floor(plane, out=plane)
+        out[..., channel] = plane
+    return np.ascontiguousarray(out.reshape(hc * fy, wc * fx, 3)[:rows, :cols])
 
 
 def yuv2rgb(y: Any, u: Any = None, v: Any = None, *, color_range: str = "limited",
@@ -570,10 +606,7 @@ def yuv2rgb2(y: Any, u: Any = None, v: Any = None, *, color_range: str = "limite
     """
     color_range = check_choice(color_range, ("limited", "full"), "yuv2rgb2", "color_range")
     y, u, v, fy, fx, bits = _planes("yuv2rgb2", y, u, v, bits)
-    rows, cols = y.shape
-    u = np.repeat(np.repeat(u, fy, axis=0), fx, axis=1)[:rows, :cols]
-    v = np.repeat(np.repeat(v, fy, axis=0), fx, axis=1)[:rows, :cols]
-    return _to_rgb(y, u, v, color_range, bits)
+    return _to_rgb(y, u, v, color_range, bits, fy, fx)
 
 
 def _rgb2yuv(rgb: np.ndarray, sub: tuple[int, int] | None, bits: int = 8,
