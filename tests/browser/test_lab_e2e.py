@@ -199,9 +199,15 @@ def test_interactive_notebook_in_lab(page, lab):
         pytest.fail("notebooks/09-interactive.ipynb is missing")
     run_notebook(page, lab, "09-interactive.ipynb", source=path)
     shown(page, ".mvt-idisp .mvt-canvas")
-    page.wait_for_function("() => window.mvtPanel.content.widgets.every("
-                           "(c) => c.model.type !== 'code' || c.model.executionCount !== null)",
-                           timeout=240000)
+    try:
+        page.wait_for_function("() => window.mvtPanel.content.widgets.every("
+                               "(c) => c.model.type !== 'code' || c.model.executionCount !== null)",
+                               timeout=240000)
+    except Exception:
+        state = page.evaluate("() => window.mvtPanel.content.widgets.map((c, i) => [i, c.model.type,"
+                              " c.model.executionCount, c.model.sharedModel.getSource()"
+                              ".slice(0, 40)])")
+        pytest.fail(f"the notebook did not finish: {state}")
     errors = page.evaluate("""() => window.mvtPanel.content.widgets.flatMap((c) =>
         c.model.type === 'code' ? c.model.outputs.toJSON().filter((o) => o.output_type ===
         'error').map((o) => o.ename + ': ' + o.evalue) : [])""")
