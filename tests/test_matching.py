@@ -157,6 +157,11 @@ def test_imatch_errors():
         mvt.imatch(im, im, 20.5, 20, 3, 1)
     with pytest.raises(ValueError, match="imatch.*2-D"):
         mvt.imatch(np.zeros((5, 5, 3)), im, 2, 2, 1, 1)
+    bad = im.copy()
+    bad[21, 22] = np.nan
+    with pytest.raises(ValueError, match="imatch.*NaN"):
+        mvt.imatch(im, bad, 20, 20, 3, 2)
+    assert mvt.imatch(im, bad, 20, 10, 3, 2).xm[2] <= 1  # NaN outside the windows: fine
 
 
 def test_kernel_backends_identical(backend):

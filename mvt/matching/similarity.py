@@ -241,18 +241,19 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if r0 < 0 or c0 < 0 or r1 >= b.shape[0] or c1 >= b.shape[1]:
         raise ValueError(f"imatch: the searched windows cover rows {r0}..{r1} and columns "
                          f"{c0}..{c1}, outside im2 of shape {b.shape}; reduce 'search' or 'w2'")
-    t = a[y - w2:y + w2 + 1, x - w2:x + w2 + 1].astype(np.float64)
-    region = b[r0:r1 + 1, c0:c1 + 1].astype(np.float64)
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(region))):
+    traw = a[y - w2:y + w2 + 1, x - w2:x + w2 + 1].astype(np.float64).ravel()
+    region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
+    if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
+            np.isfinite(traw).all() and np.isfinite(region).all()):
         raise ValueError("imatch: the template or the search region contains NaN or infinite "
                          "values")
-    t = np.ascontiguousarray(t - t.mean())
-    tss = float(np.sum(t * t))
-    if tss <= 1e-12 * max(float(np.sum(a[y - w2:y + w2 + 1, x - w2:x + w2 + 1] ** 2.0)), 1e-300):
+    tv = traw - traw.sum() / traw.size
+    tss = float(np.vdot(tv, tv))
+    if tss <= 1e-12 * float(np.vdot(traw, traw)):
         tss = 0.0  # a constant template: no ZNCC anywhere
+    t = tv.reshape(2 * w2 + 1, 2 * w2 + 1)
     ny, nx = ymax - ymin + 1, xmax - xmin + 1
     kern = load("_match")
-    region = np.ascontiguousarray(region)
     if ny * nx * t.size <= _DIRECT_MAX:
         s = kern.zncc_search(t, tss, region, np.int64(ny), np.int64(nx))
     else:
