@@ -244,3 +244,13 @@ def test_isobel_dtypes():
         x = im.astype(dtype)
         np.testing.assert_allclose(mvt.isobel(x), mvt.isobel(x.astype(np.float64)), atol=1e-9)
     np.testing.assert_allclose(mvt.isobel(im.astype(np.uint8)), ref, atol=1e-9)
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (3, 2), (8, 11)])
+def test_laplace_kernel_backends_agree(backend, shape):
+    from mvt._kernels import load
+
+    p = np.pad(np.random.default_rng(15).random(shape) * 100, 1)
+    out = load("_laplace", backend).laplace(p)
+    np.testing.assert_array_equal(out, load("_laplace", "python").laplace(p))
+    np.testing.assert_allclose(out, same(p[1:-1, 1:-1], mvt.klaplace()), atol=1e-12)

@@ -8,6 +8,7 @@ kernels = [
   '_sepconv',
   '_mono',
   '_sobel',
+  '_laplace',
   '_hough',
   '_harris',
   '_match',

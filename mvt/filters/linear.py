@@ -129,8 +129,8 @@ def ilaplace(im: Any) -> np.ndarray:
 
     Notes
     -----
-    The five-point stencil is computed with array shifts (four subtractions per pixel), which is
-    exactly the 3x3 convolution with zero padding.
+    The five-point stencil is computed in one compiled pass over the zero-padded image
+    (``mvt/_kernels/_laplace.py``), exactly the 3x3 convolution with zero padding.
 
     References
     ----------
@@ -145,12 +145,18 @@ def ilaplace(im: Any) -> np.ndarray:
            [2., 1., 1., 2.]])
     """
     im = check_image(im, "ilaplace")
-    im = np.asarray(im, dtype=np.float64)
-    out = 4.0 * im
-    out[1:] -= im[:-1]
-    out[:-1] -= im[1:]
-    out[:, 1:] -= im[:, :-1]
-    out[:, :-1] -= im[:, 1:]
+    from .._kernels import load
+
+    kernel = load("_laplace")
+    h, w = im.shape[:2]
+    padded = np.zeros((h + 2, w + 2))
+    if im.ndim == 2:
+        padded[1:-1, 1:-1] = im
+        return kernel.laplace(padded)
+    out = np.empty(im.shape)
+    for p in range(im.shape[2]):
+        padded[1:-1, 1:-1] = im[..., p]
+        out[..., p] = kernel.laplace(padded)
     return out
 
 
