@@ -123,7 +123,8 @@ def kmeans(
         converges long before.
     progress : callable, optional
         Called as ``progress(iteration, changed)`` after every iteration, ``changed`` being the
-        number of samples that moved to another cluster: hook a progress bar here. Independently,
+        number of samples (of distinct values, on the histogram path) that moved to another
+        cluster: hook a progress bar here. Independently,
         a run longer than 2 s logs its progress at INFO level on the ``"mvt"`` logger, at most
         once a second.
 

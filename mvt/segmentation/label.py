@@ -102,9 +102,9 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
 
     The work is a compiled raster scan that gives provisional labels and records the pairs of
     labels it joins, a union-find over those pairs (the root of each set is its smallest label,
-    that of its first pixel) and a relabelling pass, then the region adjacency graph (pairs of different
-    labels of adjacent pixels, found with NumPy), whose dominator tree is computed in compiled
-    code with the iterative algorithm of Cooper, Harvey and Kennedy.
+    that of its first pixel) and a relabelling pass, then the region adjacency graph (pairs of
+    different labels of adjacent pixels, found with NumPy), whose dominator tree is computed in
+    compiled code with the iterative algorithm of Cooper, Harvey and Kennedy.
 
     References
     ----------
