@@ -227,8 +227,11 @@ def test_kernels_backends_identical(backend):
     np.testing.assert_allclose(k.conv_rows(a2, np.array([1.0, 2.0])),
                                mvt.filters._conv.conv2(a2, np.array([[1.0, 2.0]])))
     C = rng.random((15, 17))
-    assert all(np.array_equal(u, v) for u, v in zip(k.local_maxima(C, 2), kp.local_maxima(C, 2),
-                                                   strict=True))
+    for lower in (-np.inf, 0.9):
+        assert all(np.array_equal(u, v) for u, v in zip(k.local_maxima(C, 2, lower),
+                                                       kp.local_maxima(C, 2, lower), strict=True))
+    r, c = k.local_maxima(C, 2, 0.9)
+    assert np.all(C[r, c] >= 0.9) and len(r) < len(k.local_maxima(C, 2, -np.inf)[0])
     D = rng.random((15, 17))
     for harris in (True, False):
         assert np.array_equal(k.strength(C, D, C * D, 0.04, harris),

@@ -14,7 +14,7 @@ Convolutions follow MATLAB ``conv2(a, k, 'same')``: true convolution, zeros outs
 #pythran export conv_cols(float64[:, :], float64[:])
 #pythran export strength(float64[:, :], float64[:, :], float64[:, :], float64, bool)
 #pythran export harris_separable(float[:, :, :], float[], float[], float[], float, bool)
-#pythran export local_maxima(float64[:, :], int64)
+#pythran export local_maxima(float64[:, :], int64, float64)
 #pythran export select_separated(int64[:], int64[:], float64, int64, int64, int64, int64)
 import numpy as np
 
@@ -193,10 +193,10 @@ def strength(a, b, c, k, harris):
     return out
 
 
-def local_maxima(C, e):
-    """Row and column indices (row-major order) of the pixels strictly greater than their 8
-    neighbours, with ``max(e, 1) <= row < n - max(e, 1)`` and likewise for the column (a pixel on
-    the image edge is never a strict maximum when the edge is replicated)."""
+def local_maxima(C, e, lower):
+    """Row and column indices (row-major order) of the pixels ``>= lower`` and strictly greater
+    than their 8 neighbours, with ``max(e, 1) <= row < n - max(e, 1)`` and likewise for the
+    column (a pixel on the image edge is never a strict maximum when the edge is replicated)."""
     n = C.shape[0]
     m = C.shape[1]
     g = max(e, 1)
@@ -207,7 +207,7 @@ def local_maxima(C, e):
     for i in range(g, n - g):
         for q in range(g, m - g):
             v = C[i, q]
-            if (v > C[i - 1, q - 1] and v > C[i - 1, q] and v > C[i - 1, q + 1]
+            if v >= lower and (v > C[i - 1, q - 1] and v > C[i - 1, q] and v > C[i - 1, q + 1]
                     and v > C[i, q - 1] and v > C[i, q + 1]
                     and v > C[i + 1, q - 1] and v > C[i + 1, q] and v > C[i + 1, q + 1]):
                 if count == cap:

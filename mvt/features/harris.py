@@ -224,14 +224,14 @@ class _NumpyKernels:
         return out
 
     @staticmethod
-    def local_maxima(C: np.ndarray, e: int) -> tuple[np.ndarray, np.ndarray]:
+    def local_maxima(C: np.ndarray, e: int, lower: float) -> tuple[np.ndarray, np.ndarray]:
         ring = np.ones((3, 3), dtype=bool)
         ring[1, 1] = False
         peak = C > ndimage.maximum_filter(C, footprint=ring, mode="nearest")
         g = max(int(e), 1)
         inner = np.zeros_like(peak)
         inner[g:C.shape[0] - g, g:C.shape[1] - g] = True
-        rows, cols = np.nonzero(peak & inner)
+        rows, cols = np.nonzero(peak & inner & (C >= lower))
         return rows.astype(np.int64), cols.astype(np.int64)
 
 
@@ -275,8 +275,9 @@ def _harris(im: Any, p: HarrisParams, kern: Any) -> tuple[RecordArray, np.ndarra
 def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.ndarray,
             p: HarrisParams) -> RecordArray:
     nr, nc = C.shape
-    # strict local maxima over the 8 neighbours, at least edgegap from the image edge
-    ys, xs = kern.local_maxima(C, np.int64(p.edgegap))
+    # strict local maxima over the 8 neighbours, at least edgegap from the image edge; those
+    # below cmin would be dropped by the walk anyway, so they are not collected
+    ys, xs = kern.local_maxima(C, np.int64(p.edgegap), float(p.cmin))
     # column-major order of the candidates (MATLAB's find), then a stable sort by strength
     order = np.lexsort((ys, xs))
     xs, ys = xs[order], ys[order]
@@ -291,7 +292,7 @@ def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.
             npix = (rows[ti + 1] - rows[ti]) * (cols[tj + 1] - cols[tj])
             sel = _select_tile(kern, tx, ty, C[ty, tx], nfeat, p, nr, nc)
             where = f"tile ({ti},{tj}): " if T > 1 else ""
-            log.info("iharris: %s%d minima found (%.1f%%), %d added", where, tx.size,
+            log.info("iharris: %s%d maxima >= cmin found (%.1f%%), %d added", where, tx.size,
                      100.0 * tx.size / max(npix, 1), sel.size)
             keep.append(np.column_stack([tx[sel], ty[sel]]))
     xy = np.concatenate(keep) if keep else np.zeros((0, 2), dtype=np.int64)
