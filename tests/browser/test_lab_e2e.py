@@ -204,9 +204,9 @@ def test_interactive_notebook_in_lab(page, lab):
                                "(c) => c.model.type !== 'code' || c.model.executionCount !== null)",
                                timeout=240000)
     except Exception:
-        state = page.evaluate("() => window.mvtPanel.content.widgets.map((c, i) => [i, c.model.type,"
-                              " c.model.executionCount, c.model.sharedModel.getSource()"
-                              ".slice(0, 40)])")
+        state = page.evaluate("() => window.mvtPanel.content.widgets.map((c, i) => [i,"
+                              " c.model.type, c.model.executionCount,"
+                              " c.model.sharedModel.getSource().slice(0, 40)])")
         pytest.fail(f"the notebook did not finish: {state}")
     errors = page.evaluate("""() => window.mvtPanel.content.widgets.flatMap((c) =>
         c.model.type === 'code' ? c.model.outputs.toJSON().filter((o) => o.output_type ===
