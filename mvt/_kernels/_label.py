@@ -2,17 +2,21 @@
 
 Hot because it visits every pixel twice, and a 2048x2048 image has 4 million of them. The wrapper
 is ``mvt.segmentation.label.ilabel``; it passes the image flattened (row-major, C-contiguous) as
-int64 codes that are equal exactly when the pixel values are, with its height and width.
+uint8 (bool and uint8 images) or as int64 codes that are equal exactly when the pixel values are,
+with its height and width.
 
 :func:`label4` / :func:`label8` scan the image once in raster order. A pixel takes the smaller
 provisional label of its already-visited equal neighbours (a new label if there is none) and
 records each pair of different labels it joins. :func:`resolve` then unites the recorded pairs
 (union-find, the root of a set being its smallest label, i.e. the label of the set's first pixel)
-and relabels the image 1..n in the row-major order of each region's first pixel. (One dtype, and no
-inner calls or loop-invariant flags: each instantiation costs the C++ compiler gigabytes.)
+and relabels the image 1..n in the row-major order of each region's first pixel. (The scan has no
+inner calls or loop-invariant flags: such code costs the C++ compiler gigabytes per
+instantiation.)
 """
 
+#pythran export label4(uint8[:], int, int)
 #pythran export label4(int64[:], int, int)
+#pythran export label8(uint8[:], int, int)
 #pythran export label8(int64[:], int, int)
 #pythran export resolve(int32[:], int, int32[:], int32[:], int)
 import numpy as np

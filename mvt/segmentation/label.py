@@ -34,9 +34,11 @@ def _check_connect(connect: Any, func: str) -> int:
 
 
 def _as_kernel_image(im: np.ndarray) -> np.ndarray:
-    """The image as int64 codes (the kernel's dtype) that are equal exactly when the pixels are."""
+    """The image as uint8 or int64 codes (the kernel dtypes), equal exactly when pixels are."""
     kind, size = im.dtype.kind, im.dtype.itemsize
-    if kind in "biu" and not (kind == "u" and size == 8):
+    if kind == "b" or (kind == "u" and size == 1):
+        return np.ascontiguousarray(im).view(np.uint8)
+    if kind in "iu" and not (kind == "u" and size == 8):
         return np.ascontiguousarray(im, dtype=np.int64)
     if kind == "u":
         # uint64 values above 2**63 - 1 do not fit int64: number the distinct values instead
