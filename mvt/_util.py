@@ -91,7 +91,7 @@ def check_image(
                 f"{func}: argument {name!r} must have {want} planes on its third axis, "
                 f"got {describe(arr)}"
             )
-    if arr.shape[0] < min_size or arr.shape[1] < min_size:
+    if arr.ndim >= 2 and (arr.shape[0] < min_size or arr.shape[1] < min_size):
         raise ValueError(
             f"{func}: argument {name!r} must be at least {min_size}x{min_size} pixels, "
             f"got {describe(arr)}"
