@@ -157,14 +157,22 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
 def _adjacent_pairs(labels: np.ndarray, connect: int) -> tuple[np.ndarray, np.ndarray]:
     """The region adjacency graph as pairs: different labels of adjacent pixels, plus
     ``(0, label)`` for every label on the border (0 is the outside of the image)."""
+    h, w = labels.shape
+    flat = labels.ravel()
     pa, pb = [], []
-    shifts = [(labels[:, :-1], labels[:, 1:]), (labels[:-1, :], labels[1:, :])]
+    # neighbour of pixel p: p + 1 (right), p + w (below), p + w + 1, p + w - 1 (diagonals);
+    # on the flattened image, with the pairs that wrap around a row edge dropped
+    steps = [(1, w - 1), (w, None)]
     if connect == 8:
-        shifts += [(labels[:-1, :-1], labels[1:, 1:]), (labels[:-1, 1:], labels[1:, :-1])]
-    for a, b in shifts:
-        differ = a != b
-        pa.append(a[differ])
-        pb.append(b[differ])
+        steps += [(w + 1, w - 1), (w - 1, 0)]
+    for step, bad_col in steps:
+        if step <= 0 or step >= flat.size:
+            continue
+        idx = np.flatnonzero(flat[:-step] != flat[step:])
+        if bad_col is not None:
+            idx = idx[idx % w != bad_col]
+        pa.append(flat[idx])
+        pb.append(flat[idx + step])
     border = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
     pa.append(np.zeros(border.size, np.int32))
     pb.append(border)
