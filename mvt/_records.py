@@ -45,13 +45,19 @@ class Record:
         if not isinstance(other, Record):
             return NotImplemented
         a, b = self._asdict(), other._asdict()
-        return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
 
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         body = ", ".join(f"{k}={_fmt(v)}" for k, v in self._asdict().items())
         return f"{self._owner._record_name}({body})"
+
+
+def _same(a: Any, b: Any) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    nan_ok = a.dtype.kind in "fc" and b.dtype.kind in "fc"  # a NaN field (shape) equals itself
+    return bool(np.array_equal(a, b, equal_nan=nan_ok))
 
 
 def _fmt(v: Any) -> str:
@@ -139,7 +145,7 @@ class RecordArray(Sequence):
         if not isinstance(other, RecordArray):
             return NotImplemented
         return self.fields == other.fields and all(
-            np.array_equal(self._fields[k], other._fields[k]) for k in self.fields
+            _same(self._fields[k], other._fields[k]) for k in self.fields
         )
 
     __hash__ = None  # type: ignore[assignment]

@@ -83,6 +83,9 @@ def test_record_array():
     assert isinstance(sub, RecordArray) and len(sub) == 2 and sub[0].area == 4
     assert [b.area for b in r] == [3, 4, 5]
     assert "Blob" in repr(r[0]) and "<table>" in r._repr_html_() and "area" in repr(r)
+    nan = RecordArray({"shape": [np.nan, 0.5], "label": [1, 2]})
+    assert nan == RecordArray({"shape": [np.nan, 0.5], "label": [1, 2]}) and nan[0] == nan[0]
+    assert nan != RecordArray({"shape": [np.nan, 0.6], "label": [1, 2]})
     with pytest.raises(AttributeError, match="no field 'perimeter'"):
         _ = r.perimeter
     with pytest.raises(IndexError):
