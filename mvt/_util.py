@@ -18,6 +18,7 @@ log = logging.getLogger("mvt")
 
 __all__ = [
     "as_float",
+    "check_array",
     "check_choice",
     "check_image",
     "check_int",
@@ -39,6 +40,58 @@ def describe(x: Any) -> str:
     if isinstance(x, numbers.Number) or x is None:
         return repr(x)
     return f"a {type(x).__name__}"
+
+
+def check_array(
+    x: Any,
+    func: str,
+    name: str,
+    what: str,
+    *,
+    kinds: str = "biuf",
+    shape: tuple[int, ...] | None = None,
+    dtype: Any = None,
+    finite: bool = False,
+) -> np.ndarray:
+    """Return ``x`` as a NumPy array after checking it is a real numeric array.
+
+    Parameters
+    ----------
+    x : array_like
+        The argument.
+    func, name : str
+        Function and argument names for the error message.
+    what : str
+        What the argument should be, for the message: ``"a 3x3 matrix"``.
+    kinds : str, default "biuf"
+        Allowed dtype kinds (bool, signed, unsigned, float).
+    shape : tuple of int, optional
+        The exact shape required.
+    dtype : dtype, optional
+        Convert to this dtype.
+    finite : bool, default False
+        Reject NaN and infinite values.
+
+    Raises
+    ------
+    TypeError
+        For None, strings, mappings, or arrays of another kind (objects, complex numbers).
+    ValueError
+        For the wrong shape, or non-finite values when ``finite``.
+    """
+    if x is None or isinstance(x, (str, bytes, dict, set)):
+        raise TypeError(f"{func}: argument {name!r} must be {what}, got {describe(x)}")
+    arr = np.asarray(x)
+    if arr.dtype.kind not in kinds:
+        raise TypeError(f"{func}: argument {name!r} must be {what} of real numbers, "
+                        f"got {describe(arr)}")
+    if shape is not None and arr.shape != tuple(shape):
+        raise ValueError(f"{func}: argument {name!r} must be {what}, got {describe(arr)}")
+    if dtype is not None:
+        arr = arr.astype(dtype)
+    if finite and not np.all(np.isfinite(arr)):
+        raise ValueError(f"{func}: argument {name!r} contains NaN or infinite values")
+    return arr
 
 
 def check_image(
@@ -72,14 +125,7 @@ def check_image(
     ValueError
         If it has the wrong number of dimensions or planes, or is smaller than ``min_size``.
     """
-    if im is None or isinstance(im, (str, bytes, dict, set)):
-        raise TypeError(f"{func}: argument {name!r} must be an image array, got {describe(im)}")
-    arr = np.asarray(im)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(
-            f"{func}: argument {name!r} must be a real numeric image (bool, integer or float), "
-            f"got {describe(arr)}"
-        )
+    arr = check_array(im, func, name, "an image array (bool, integer or float)")
     if arr.ndim not in ndim:
         want = " or ".join(f"{d}-D" for d in ndim)
         raise ValueError(f"{func}: argument {name!r} must be a {want} image, got {describe(arr)}")
@@ -190,14 +236,7 @@ def check_points(
     NaN and infinite coordinates are rejected: they would silently poison every fit.
     """
     allowed = (ncols,) if isinstance(ncols, int) else tuple(ncols)
-    if p is None or isinstance(p, (str, bytes)):
-        raise TypeError(f"{func}: argument {name!r} must be an (N, {allowed[0]}) array of points, "
-                        f"got {describe(p)}")
-    arr = np.asarray(p)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{func}: argument {name!r} must be a real (N, {allowed[0]}) array of "
-                        f"points, got {describe(arr)}")
-    arr = arr.astype(np.float64)
+    arr = check_array(p, func, name, f"an (N, {allowed[0]}) array of points", dtype=np.float64)
     if arr.ndim == 1 and arr.shape[0] in allowed:
         arr = arr[np.newaxis, :]
     want = " or ".join(f"(N, {c})" for c in allowed)

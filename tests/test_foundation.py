@@ -29,9 +29,10 @@ def test_check_image_accepts_every_real_dtype():
 
 
 @pytest.mark.parametrize("im, exc, words", [
-    (None, TypeError, "f: argument 'im' must be an image array, got None"),
+    (None, TypeError, "f: argument 'im' must be an image array \\(bool, integer or float\\), "
+                      "got None"),
     ("x.png", TypeError, "got 'x.png'"),
-    (np.zeros((2, 2), complex), TypeError, "real numeric"),
+    (np.zeros((2, 2), complex), TypeError, "of real numbers, got an array .* complex128"),
     (np.zeros(4), ValueError, "must be a 2-D or 3-D image, got an array of shape \\(4,\\)"),
     (np.zeros((0, 3)), ValueError, "at least 1x1"),
 ])

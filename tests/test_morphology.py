@@ -254,8 +254,11 @@ def test_erosion_below_image_below_dilation(im, se, edge):
 
 @given(small_images, ses, st.sampled_from(["none", "wrap", "border"]))
 def test_opening_and_closing_are_idempotent_and_bounded(im, se, edge):
-    if edge == "border" and not np.array_equal(se, se[::-1, ::-1]):
-        return  # replicating the border between the steps breaks this for asymmetric elements
+    centred = se.shape[0] % 2 == 1 and se.shape[1] % 2 == 1 and np.array_equal(se, se[::-1, ::-1])
+    if edge == "border" and not centred:
+        # replicating the border between the steps breaks this unless the element is its own
+        # reflection about its origin (odd sizes, point-symmetric)
+        return
     o = mvt.iopen(im, se, edge=edge)
     c = mvt.iclose(im, se, edge=edge)
     assert np.all(o <= im) and np.all(c >= im)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_points, check_real, describe
+from .._util import check_array, check_points, check_real, describe
 from .params import CameraParams, as_camera_params
 
 __all__ = ["camcalp", "camcalp_c", "camera", "visjac_p", "check_transform"]
@@ -22,16 +22,8 @@ __all__ = ["camcalp", "camcalp_c", "camera", "visjac_p", "check_transform"]
 
 def check_transform(T: Any, func: str, name: str) -> np.ndarray:
     """``T`` as a finite, invertible (4, 4) float64 homogeneous transform."""
-    if T is None or isinstance(T, (str, bytes)):
-        raise TypeError(f"{func}: argument {name!r} must be a 4x4 homogeneous transform, "
-                        f"got {describe(T)}")
-    arr = np.asarray(T)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{func}: argument {name!r} must be a real 4x4 array, got {describe(arr)}")
-    if arr.shape != (4, 4):
-        raise ValueError(f"{func}: argument {name!r} must be a 4x4 homogeneous transform, "
-                         f"got {describe(arr)}")
-    arr = arr.astype(np.float64)
+    arr = check_array(T, func, name, "a 4x4 homogeneous transform", shape=(4, 4),
+                      dtype=np.float64)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{func}: argument {name!r} contains NaN or infinite values")
     if not np.allclose(arr[3], [0, 0, 0, 1]) or abs(np.linalg.det(arr[:3, :3])) < 1e-12:
@@ -172,16 +164,7 @@ def camcalp_c(cp: CameraParams | Any, *pose: Any) -> np.ndarray:
 
 def check_camera_matrix(C: Any, func: str, name: str = "C") -> np.ndarray:
     """``C`` as a finite (3, 4) float64 camera matrix."""
-    if C is None or isinstance(C, (str, bytes)):
-        raise TypeError(f"{func}: argument {name!r} must be a 3x4 camera matrix, "
-                        f"got {describe(C)}")
-    arr = np.asarray(C)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{func}: argument {name!r} must be a real 3x4 array, got {describe(arr)}")
-    if arr.shape != (3, 4):
-        raise ValueError(f"{func}: argument {name!r} must be a 3x4 camera matrix, "
-                         f"got {describe(arr)}")
-    arr = arr.astype(np.float64)
+    arr = check_array(C, func, name, "a 3x4 camera matrix", shape=(3, 4), dtype=np.float64)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{func}: argument {name!r} contains NaN or infinite values")
     return arr

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import describe
+from .._util import check_array, describe
 from ._tables import check_wavelengths, cie1931, to_nm
 
 __all__ = ["ccxyz", "cmfxyz", "rluminos"]
@@ -216,14 +216,8 @@ def ccxyz(lam: Any, e: Any = None) -> np.ndarray:
                          f"given, got {describe(lam_m)}")
     lam_m = np.atleast_1d(lam_m)
     n = lam_m.size
-    if isinstance(e, (str, bytes, dict, set)):
-        raise TypeError(f"ccxyz: argument 'e' must be a real (N,) or (N, M) array, "
-                        f"got {describe(e)}")
-    spec = np.asarray(e)
-    if spec.dtype.kind not in "iuf":
-        raise TypeError(f"ccxyz: argument 'e' must be a real (N,) or (N, M) array, "
-                        f"got {describe(spec)}")
-    spec = spec.astype(np.float64)
+    spec = check_array(e, "ccxyz", "e", "an (N,) or (N, M) array", kinds="iuf",
+                       dtype=np.float64)
     if spec.ndim == 0 and n == 1:
         spec = spec.reshape(1)
     if spec.ndim not in (1, 2) or spec.shape[0] != n:

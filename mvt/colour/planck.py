@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import describe
+from .._util import check_array
 from ._tables import check_wavelengths
 
 __all__ = ["C1", "C2", "H", "K", "SPEED_OF_LIGHT", "blackbody"]
@@ -81,14 +81,8 @@ def blackbody(lam: Any, T: Any) -> Any:
     580
     """
     lam = check_wavelengths(lam, "blackbody", "lam", table=False)
-    if T is None or isinstance(T, (str, bytes)):
-        raise TypeError(f"blackbody: argument 'T' must be a temperature in kelvin (a real number "
-                        f"or array), got {describe(T)}")
-    T = np.asarray(T)
-    if T.dtype.kind not in "iuf":
-        raise TypeError(f"blackbody: argument 'T' must be a temperature in kelvin (a real number "
-                        f"or array), got {describe(T)}")
-    T = np.asarray(T, dtype=np.float64)
+    T = check_array(T, "blackbody", "T", "a temperature in kelvin (a number or array)",
+                    kinds="iuf", dtype=np.float64)
     if not np.all(np.isfinite(T)):
         raise ValueError("blackbody: argument 'T' must be finite, got NaN or infinity")
     if T.size and not np.all(T > 0):

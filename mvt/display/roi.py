@@ -19,7 +19,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_image, describe
+from .._util import check_array, check_image, describe
 
 __all__ = ["iroi"]
 
@@ -33,13 +33,8 @@ class Roi(NamedTuple):
 
 
 def _check_corners(corners: Any, shape: tuple[int, ...], func: str) -> np.ndarray:
-    if corners is None or isinstance(corners, (str, bytes)):
-        raise TypeError(f"{func}: argument 'corners' must be a 2x2 array [[top, left], "
-                        f"[bottom, right]], got {describe(corners)}")
-    arr = np.asarray(corners)
-    if arr.dtype.kind not in "iuf":
-        raise TypeError(f"{func}: argument 'corners' must be a 2x2 numeric array [[top, left], "
-                        f"[bottom, right]], got {describe(arr)}")
+    arr = check_array(corners, func, "corners",
+                      "a 2x2 numeric array [[top, left], [bottom, right]]", kinds="iuf")
     if arr.shape != (2, 2):
         raise ValueError(f"{func}: argument 'corners' must be a 2x2 array [[top, left], "
                          f"[bottom, right]], got {describe(arr)}")

@@ -15,7 +15,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_image, check_int, check_points, describe
+from .._util import check_array, check_image, check_int, check_points
 
 __all__ = ["Moments", "imoments", "mpq", "npq", "upq"]
 
@@ -178,17 +178,8 @@ def imoments(im: Any, cols: Any = None, w: Any = None) -> Moments:
 
 
 def _vector(v: Any, name: str) -> np.ndarray:
-    if v is None or isinstance(v, (str, bytes)):
-        raise TypeError(f"imoments: argument {name!r} must be a 1-D array of numbers, "
-                        f"got {describe(v)}")
-    arr = np.asarray(v)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"imoments: argument {name!r} must be a 1-D array of numbers, "
-                        f"got {describe(arr)}")
-    arr = arr.astype(np.float64).ravel()
-    if not np.isfinite(arr).all():
-        raise ValueError(f"imoments: argument {name!r} contains NaN or infinite values")
-    return arr
+    return check_array(v, "imoments", name, "a 1-D array", dtype=np.float64,
+                       finite=True).ravel()
 
 
 # ---------------------------------------------------------------------------------------------

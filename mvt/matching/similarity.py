@@ -19,21 +19,13 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_image, check_int, check_points, describe
+from .._util import check_array, check_image, check_int, check_points, describe
 
 __all__ = ["MatchResult", "imatch", "isimilarity", "zncc"]
 
 
 def _patch(a: Any, func: str, name: str) -> np.ndarray:
-    if a is None or isinstance(a, (str, bytes, dict, set)):
-        raise TypeError(f"{func}: argument {name!r} must be a real array, got {describe(a)}")
-    arr = np.asarray(a)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{func}: argument {name!r} must be a real array, got {describe(arr)}")
-    arr = arr.astype(np.float64)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{func}: argument {name!r} contains NaN or infinite values")
-    return arr
+    return check_array(a, func, name, "an array", dtype=np.float64, finite=True)
 
 
 def zncc(A: Any, B: Any) -> float:

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_choice, describe
+from .._util import check_array, check_choice, describe
 
 __all__ = ["EDGES", "SE", "check_edge", "check_no_nan", "out_shape", "pad", "parse_se", "per_plane",
            "valid_padded"]
@@ -76,13 +76,7 @@ def _make_se(mask: np.ndarray, origin: tuple[int, int]) -> SE:
 
 def parse_se(se: Any, func: str, name: str = "se") -> SE:
     """Check a structuring element: a 2-D real array with at least one element ``> 0``."""
-    if se is None or isinstance(se, (str, bytes)):
-        raise TypeError(f"{func}: argument {name!r} must be a 2-D array (the structuring "
-                        f"element), got {describe(se)}")
-    arr = np.asarray(se)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{func}: argument {name!r} must be a real 2-D array (the structuring "
-                        f"element), got {describe(arr)}")
+    arr = check_array(se, func, name, "a 2-D array (the structuring element)")
     if arr.ndim != 2 or arr.size == 0:
         raise ValueError(f"{func}: argument {name!r} must be a non-empty 2-D array, got "
                          f"{describe(arr)}")

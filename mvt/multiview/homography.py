@@ -8,7 +8,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._records import RecordArray
-from .._util import check_points, describe
+from .._util import check_array, check_points, describe
 from ._estimate import (
     apply,
     check_how,
@@ -34,16 +34,8 @@ class RansacResult(NamedTuple):
 
 def check_matrix33(M: Any, func: str, name: str) -> np.ndarray:
     """``M`` as a finite (3, 3) float64 array."""
-    if M is None or isinstance(M, (str, bytes)):
-        raise TypeError(f"{func}: argument {name!r} must be a 3x3 matrix, got {describe(M)}")
-    arr = np.asarray(M)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"{func}: argument {name!r} must be a real 3x3 matrix, got {describe(arr)}")
-    if arr.shape != (3, 3):
-        raise ValueError(f"{func}: argument {name!r} must be a 3x3 matrix, got {describe(arr)}")
-    arr = arr.astype(np.float64)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{func}: argument {name!r} contains NaN or infinite values")
+    arr = check_array(M, func, name, "a 3x3 matrix", shape=(3, 3), dtype=np.float64,
+                      finite=True)
     return arr
 
 

@@ -8,7 +8,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_int, describe, log
+from .._util import check_array, check_int, describe, log
 
 __all__ = ["KMeans", "kmeans"]
 
@@ -171,11 +171,7 @@ def kmeans(
     >>> s.shape, c.round(1).tolist()
     ((512, 512), [26.0, 112.7, 154.9, 205.4])
     """
-    if x is None or isinstance(x, (str, bytes)):
-        raise TypeError(f"kmeans: argument 'x' must be an array of numbers, got {describe(x)}")
-    arr = np.asarray(x)
-    if arr.dtype.kind not in "biuf":
-        raise TypeError(f"kmeans: argument 'x' must be real numbers, got {describe(arr)}")
+    arr = check_array(x, "kmeans", "x", "an array")
     N = check_int(N, "kmeans", "N", min=1)
     max_iter = check_int(max_iter, "kmeans", "max_iter", min=1)
     if progress is not None and not callable(progress):

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_image, check_points, check_real, describe, round_half_away
+from .._util import check_array, check_image, check_points, check_real, describe, round_half_away
 
 __all__ = ["colordistance", "colorseg", "rgmap_add", "trainseg"]
 
@@ -90,14 +90,7 @@ def colordistance(rgb: Any, rg: Any) -> np.ndarray:
 
 
 def _check_map(map: Any, func: str) -> np.ndarray:
-    if map is None or isinstance(map, (str, bytes)):
-        raise TypeError(f"{func}: argument 'map' must be a 256x256 array, got {describe(map)}")
-    m = np.asarray(map)
-    if m.dtype.kind not in "biuf":
-        raise TypeError(f"{func}: argument 'map' must be a real 256x256 array, got {describe(m)}")
-    if m.shape != (256, 256):
-        raise ValueError(f"{func}: argument 'map' must be 256x256, got {describe(m)}")
-    return m
+    return check_array(map, func, "map", "256x256", shape=(256, 256))
 
 
 def colorseg(rgb: Any, map: Any) -> np.ndarray:
