@@ -136,3 +136,24 @@ def test_data_files():
 def test_unknown_top_level_name():
     with pytest.raises(AttributeError, match="no attribute 'nosuch'"):
         _ = mvt.nosuch
+
+
+def test_validation_report_files(tmp_path):
+    import json
+
+    from validation.harness import Row, compare, write_report
+
+    rows = [compare("f", "ref.f", "input a", [1.0, 2.0], [1.0, 2.5], tolerance=0.1),
+            compare("g", "ref.g", "input b", np.float32(1), 1.0, tolerance=np.float64(0),
+                    intended_difference="documented")]
+    rows = [Row(**{**r.asdict(), "check": f"chap.{r.function}"}) for r in rows]
+    assert rows[0].max_error == 0.5 and not rows[0].passed and rows[1].passed
+    write_report(rows, tmp_path)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert [s["function"] for s in summary] == ["f", "g"]
+    assert set(summary[0]) == {"function", "reference", "input", "max_error", "tolerance",
+                               "passed", "intended_difference"}
+    assert summary[0]["passed"] is False and summary[1]["intended_difference"] == "documented"
+    page = (tmp_path / "index.html").read_text()
+    assert "FAIL" in page and "documented" in page and "2 comparisons, 1 passed, 1 failed" in page
+    assert compare("h", "r", "i", np.zeros(2), np.zeros(3), 1.0).max_error == float("inf")

@@ -152,6 +152,22 @@ def write_report(rows: list[Row], directory: Path = REPORT_DIR, elapsed: float =
             f"<td>{r.max_error:.3g}</td><td>{r.tolerance:.3g}</td><td>{status}</td>"
             f"<td>{note}</td></tr>"
         )
+    chapters: dict[str, list[Row]] = {}
+    for r in rows:
+        chapters.setdefault(r.check.split(".")[0] or "?", []).append(r)
+    summary_rows = "".join(
+        f"<tr class='{'fail' if any(not r.passed for r in rs) else 'pass'}'>"
+        f"<td><a href='#{html.escape(ch)}'>{html.escape(ch)}</a></td>"
+        f"<td>{html.escape(', '.join(sorted({r.function for r in rs})))}</td>"
+        f"<td>{len(rs)}</td><td>{sum(r.passed for r in rs)}</td>"
+        f"<td>{sum(r.intended_difference is not None for r in rs)}</td></tr>"
+        for ch, rs in sorted(chapters.items()))
+    anchors = {id(rs[0]): ch for ch, rs in chapters.items()}
+    body = [
+        (f"<tr id='{html.escape(anchors[id(r)])}'><th colspan='7'>{html.escape(anchors[id(r)])}"
+         f"</th></tr>" if id(r) in anchors else "") + line
+        for r, line in zip(rows, body, strict=True)
+    ]
     page = f"""<!doctype html>
 <html><head><meta charset="utf-8"><title>mvt validation report</title>
 <style>
@@ -165,6 +181,9 @@ tr.fail {{ background: #fdd; }} tr.intended {{ background: #ffd; }}
 <p>{len(rows)} comparisons, {len(rows) - n_fail} passed, {n_fail} failed;
 {n_int} rows are intended differences (yellow), explained in the last column and in
 <code>docs/differences-from-r2.md</code>. Run time {elapsed:.1f} s.</p>
+<table><thead><tr><th>checks</th><th>functions</th><th>rows</th><th>passed</th>
+<th>intended differences</th></tr></thead><tbody>{summary_rows}</tbody></table>
+<h2>Every comparison</h2>
 <table><thead><tr><th>function</th><th>reference</th><th>input</th><th>max error</th>
 <th>tolerance</th><th>result</th><th>intended difference / note</th></tr></thead>
 <tbody>
