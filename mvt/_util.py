@@ -6,6 +6,7 @@ Every error names the function and the argument, says what was expected and what
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import numbers
@@ -24,6 +25,7 @@ __all__ = [
     "check_int",
     "check_points",
     "check_real",
+    "merge_params",
     "describe",
     "dtype_range",
     "log",
@@ -249,6 +251,22 @@ def check_points(
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{func}: argument {name!r} contains NaN or infinite coordinates")
     return arr
+
+
+def merge_params(cls: type, params: Any, kw: dict[str, Any], func: str) -> Any:
+    """An options dataclass (CONVENTIONS 2): ``params`` (default ``cls()``) with the keyword
+    arguments ``kw`` replacing its fields; unknown names are a TypeError listing the valid ones."""
+    if params is None:
+        params = cls()
+    elif not isinstance(params, cls):
+        raise TypeError(f"{func}: argument 'params' must be a {cls.__name__}, "
+                        f"got {describe(params)}")
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(kw) - names)
+    if unknown:
+        raise TypeError(f"{func}: unknown parameter(s) {', '.join(unknown)}; "
+                        f"valid names are {', '.join(sorted(names))}")
+    return dataclasses.replace(params, **kw)
 
 
 def round_half_away(x: Any) -> np.ndarray:

@@ -17,7 +17,7 @@ import numpy as np
 from scipy import ndimage
 
 from .._records import RecordArray
-from .._util import check_image, check_int, check_real, describe, log
+from .._util import check_image, check_int, check_real, describe, log, merge_params
 
 __all__ = ["HarrisParams", "HarrisResult", "iharris"]
 
@@ -82,16 +82,7 @@ class HarrisResult(NamedTuple):
 
 def _params(params: HarrisParams | None, kw: dict[str, Any]) -> HarrisParams:
     f = "iharris"
-    if params is None:
-        params = HarrisParams()
-    elif not isinstance(params, HarrisParams):
-        raise TypeError(f"{f}: argument 'params' must be a HarrisParams, got {describe(params)}")
-    names = {fl.name for fl in dataclasses.fields(HarrisParams)}
-    unknown = sorted(set(kw) - names)
-    if unknown:
-        raise TypeError(f"{f}: unknown parameter(s) {', '.join(unknown)}; "
-                        f"valid names are {', '.join(sorted(names))}")
-    p = dataclasses.replace(params, **kw)
+    p = merge_params(HarrisParams, params, kw, f)
     check_real(p.k, f, "k")
     check_real(p.cmin, f, "cmin", finite=False)
     check_real(p.cMinThresh, f, "cMinThresh", nonnegative=True)

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_image, check_int, check_points, check_real, describe
+from .._util import check_image, check_int, check_points, check_real, describe, merge_params
 
 __all__ = ["HoughAccumulator", "HoughParams", "ihough", "ihough_xy"]
 
@@ -60,16 +60,7 @@ class HoughParams:
 
 
 def _merge_params(func: str, params: HoughParams | None, kw: dict[str, Any]) -> HoughParams:
-    if params is None:
-        params = HoughParams()
-    elif not isinstance(params, HoughParams):
-        raise TypeError(f"{func}: argument 'params' must be a HoughParams, got {describe(params)}")
-    names = {f.name for f in dataclasses.fields(HoughParams)}
-    unknown = sorted(set(kw) - names)
-    if unknown:
-        raise TypeError(f"{func}: unknown parameter(s) {', '.join(unknown)}; "
-                        f"valid names are {', '.join(sorted(names))}")
-    p = dataclasses.replace(params, **kw)
+    p = merge_params(HoughParams, params, kw, func)
     check_int(p.Nd, func, "Nd", min=1)
     check_int(p.Nth, func, "Nth", min=1)
     check_real(p.edgeThresh, func, "edgeThresh", nonnegative=True)
