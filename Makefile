@@ -31,8 +31,11 @@ $(VENV)/.lab: $(VENV)/.build-deps pyproject.toml
 test: $(VENV)/.dev
 	$(BIN)/python -m pytest $(PYTEST_ARGS)
 
+# JupyterLab refuses to start as root without --allow-root (containers and CI machines run as root).
+LAB_FLAGS := $(if $(filter 0,$(shell id -u)),--allow-root)
+
 lab: $(VENV)/.lab
-	$(BIN)/jupyter lab notebooks/
+	$(BIN)/jupyter lab $(LAB_FLAGS) notebooks/
 
 validate: $(VENV)/.dev
 	$(BIN)/python -m validation
