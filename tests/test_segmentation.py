@@ -207,3 +207,58 @@ def test_errors():
         mvt.ilabel(np.zeros((2, 2), complex))
     with pytest.raises(ValueError, match="ilabel: argument 'backend'"):
         mvt.ilabel(manual_image(), backend="fortran")
+
+
+# --- the run-based labelling: rows of many runs, runs that touch only at a corner -------------
+
+
+@pytest.mark.parametrize("connect", [4, 8])
+def test_checkerboard_corner_runs(backend, connect):
+    # every run is one pixel; the runs of one colour touch only at corners
+    im = (np.add.outer(np.arange(7), np.arange(11)) % 2).astype(np.uint8)
+    L, n, p = mvt.ilabel(im, connect, backend=backend)
+    if connect == 4:
+        assert n == im.size
+        np.testing.assert_array_equal(L.ravel(), np.arange(1, im.size + 1))
+    else:
+        assert n == 2
+        np.testing.assert_array_equal(L, im + 1 if im[0, 0] == 0 else 2 - im)
+    np.testing.assert_array_equal(p, np.zeros(n, np.int32))
+
+
+@pytest.mark.parametrize("shape", [(1, 13), (13, 1), (1, 1), (2, 40)])
+@pytest.mark.parametrize("connect", [4, 8])
+def test_one_row_or_column(backend, shape, connect):
+    im = np.random.default_rng(3).integers(0, 3, shape).astype(np.int16)
+    L, n, p = mvt.ilabel(im, connect, backend=backend)
+    ref, m = reference_partition(im, connect)
+    assert n == m and same_partition(L, ref)
+    np.testing.assert_array_equal(p, np.zeros(n, np.int32))  # everything touches the border
+
+
+@pytest.mark.parametrize("connect", [4, 8])
+def test_noise_rows_of_many_runs(backend, connect):
+    # a wide noisy image with a few big blobs: long rows cut into many runs of two values,
+    # regions joined late through rows below, and holes with parents
+    rng = np.random.default_rng(11)
+    im = ndimage.uniform_filter(rng.random((30, 300)), 5) > 0.5
+    im[10:20, 40:60] = True
+    im[13:17, 45:50] = False
+    L, n, p = mvt.ilabel(im, connect, backend=backend)
+    ref, m = reference_partition(im, connect)
+    assert n == m and same_partition(L, ref)
+    firsts = [np.flatnonzero(L.ravel() == k)[0] for k in range(1, n + 1)]
+    assert firsts == sorted(firsts)
+    np.testing.assert_array_equal(p, reference_parents(L, connect))
+    assert p[L[15, 47] - 1] == L[12, 42]  # the hole in the square lies in the square
+
+
+@pytest.mark.parametrize("connect", [4, 8])
+def test_many_values_as_int64_codes(backend, connect):
+    # float image of many levels: the int64 code path of the run extraction
+    rng = np.random.default_rng(5)
+    im = np.round(ndimage.uniform_filter(rng.random((25, 60)), 3) * 8) / 8 - 0.5
+    L, n, p = mvt.ilabel(im, connect, backend=backend)
+    ref, m = reference_partition(im, connect)
+    assert n == m and same_partition(L, ref)
+    np.testing.assert_array_equal(p, reference_parents(L, connect))

@@ -1,135 +1,212 @@
-"""Kernel: connected-region labelling of every pixel value.
+"""Kernel: connected-region labelling of every pixel value, by runs of equal pixels.
 
-Hot because it visits every pixel twice, and a 2048x2048 image has 4 million of them. The wrapper
-is ``mvt.segmentation.label.ilabel``; it passes the image flattened (row-major, C-contiguous) as
+Hot because it visits every pixel, and a 2048x2048 image has 4 million of them. The wrapper is
+``mvt.segmentation.label.ilabel``; it passes the image flattened (row-major, C-contiguous) as
 uint8 (bool and uint8 images) or as int64 codes that are equal exactly when the pixel values are,
 with its height and width.
 
-:func:`label4` / :func:`label8` scan the image once in raster order. A pixel takes the smaller
-provisional label of its already-visited equal neighbours (a new label if there is none) and
-records each pair of different labels it joins. :func:`resolve` then unites the recorded pairs
-(union-find, the root of a set being its smallest label, i.e. the label of the set's first pixel)
-and relabels the image 1..n in the row-major order of each region's first pixel. (The scan has no
-inner calls or loop-invariant flags: such code costs the C++ compiler gigabytes per
-instantiation.)
+:func:`row_runs` cuts every row into runs (maximal horizontal segments of equal value).
+:func:`runs4` / :func:`runs8` then join the runs of consecutive rows that touch and have the same
+value (union-find over runs, the root of a set being its smallest run index, i.e. the run of the
+set's first pixel in row-major order), number the regions 1..n in that order, write the label
+image and return the region adjacency pairs: the labels of touching runs of different value, and
+``(0, label)`` for every region on the image border (0 is the outside of the image). An image with
+few distinct values has few runs, so all but the run extraction and the final fill are cheap.
+(The loops have no inner calls or loop-invariant flags: such code costs the C++ compiler
+gigabytes per instantiation.)
 """
 
-#pythran export label4(uint8[:], int, int)
-#pythran export label4(int64[:], int, int)
-#pythran export label8(uint8[:], int, int)
-#pythran export label8(int64[:], int, int)
-#pythran export resolve(int32[:], int, int32[:], int32[:], int)
+#pythran export row_runs(uint8[:], int, int)
+#pythran export row_runs(int64[:], int, int)
+#pythran export runs4(int32[:], int32[:], int64[:], int32[:], int, int)
+#pythran export runs8(int32[:], int32[:], int64[:], int32[:], int, int)
 import numpy as np
 
 
-def label4(im, h, w):
-    """4-connected scan of the h x w image ``im`` (flattened).
+def row_runs(im, h, w):
+    """The runs of the h x w image ``im`` (flattened), row by row.
 
-    Returns ``(provisional, n, pa, pb, m)``: provisional int32 labels 1..n and the m recorded
-    equivalences ``pa[:m] ~ pb[:m]``.
+    Returns ``(start, end, value, rowptr)``: run ``i`` covers columns ``start[i]..end[i] - 1``
+    and has pixel value ``value[i]``; the runs of row ``r`` are ``rowptr[r]..rowptr[r + 1] - 1``.
     """
-    out = np.zeros(h * w, dtype=np.int32)
-    pa = np.zeros(h * w + 1, dtype=np.int32)
-    pb = np.zeros(h * w + 1, dtype=np.int32)
-    n = 0
-    m = 0
-    for r in range(h):
-        for c in range(w):
-            p = r * w + c
-            v = im[p]
-            lab = 0
-            if c > 0 and im[p - 1] == v:
-                lab = out[p - 1]
-            if r > 0 and im[p - w] == v:
-                up = out[p - w]
-                if lab == 0:
-                    lab = up
-                elif up != lab:
-                    lo = min(lab, up)
-                    hi = max(lab, up)
-                    if m == 0 or pa[m - 1] != lo or pb[m - 1] != hi:
-                        pa[m] = lo
-                        pb[m] = hi
-                        m += 1
-                    lab = lo
-            if lab == 0:
-                n += 1
-                lab = n
-            out[p] = lab
-    return out, n, pa, pb, m
-
-
-def label8(im, h, w):
-    """8-connected scan of the h x w image ``im`` (flattened); returns as :func:`label4`."""
-    out = np.zeros(h * w, dtype=np.int32)
-    pa = np.zeros(2 * h * w + 1, dtype=np.int32)
-    pb = np.zeros(2 * h * w + 1, dtype=np.int32)
-    n = 0
-    m = 0
-    for r in range(h):
-        for c in range(w):
-            p = r * w + c
-            v = im[p]
-            lab = 0
-            if c > 0 and im[p - 1] == v:
-                lab = out[p - 1]
-            if r > 0:
-                for d in range(3):
-                    # N; only if N differs, NW and NE (N is adjacent to W, NW and NE itself)
-                    q = -1
-                    if d == 0:
-                        if im[p - w] == v:
-                            q = p - w
-                    elif im[p - w] != v:
-                        if d == 1 and c > 0 and im[p - w - 1] == v:
-                            q = p - w - 1
-                        if d == 2 and c < w - 1 and im[p - w + 1] == v:
-                            q = p - w + 1
-                    if q >= 0:
-                        up = out[q]
-                        if lab == 0:
-                            lab = up
-                        elif up != lab:
-                            lo = min(lab, up)
-                            hi = max(lab, up)
-                            if m == 0 or pa[m - 1] != lo or pb[m - 1] != hi:
-                                pa[m] = lo
-                                pb[m] = hi
-                                m += 1
-                            lab = lo
-            if lab == 0:
-                n += 1
-                lab = n
-            out[p] = lab
-    return out, n, pa, pb, m
-
-
-def resolve(out, n, pa, pb, m):
-    """Unite the m equivalences and relabel ``out`` in place; return the number of regions."""
-    uf = np.zeros(n + 1, dtype=np.int32)
-    for i in range(n + 1):
-        uf[i] = i
-    for e in range(m):
-        a = pa[e]
-        while uf[a] != a:
-            uf[a] = uf[uf[a]]
-            a = uf[a]
-        b = pb[e]
-        while uf[b] != b:
-            uf[b] = uf[uf[b]]
-            b = uf[b]
-        if a < b:
-            uf[b] = a
-        elif b < a:
-            uf[a] = b
-    # uf[i] <= i for every i: one increasing sweep numbers the roots 1..k and maps the others
+    start = np.empty(h * w, dtype=np.int32)
+    end = np.empty(h * w, dtype=np.int32)
+    value = np.empty(h * w, dtype=np.int64)
+    rowptr = np.empty(h + 1, dtype=np.int32)
     k = 0
-    for i in range(1, n + 1):
+    for r in range(h):
+        rowptr[r] = k
+        p = r * w
+        v = im[p]
+        start[k] = 0
+        value[k] = v
+        k += 1
+        for c in range(1, w):
+            u = im[p + c]
+            if u != v:
+                end[k - 1] = c
+                start[k] = c
+                value[k] = u
+                k += 1
+                v = u
+        end[k - 1] = w
+    rowptr[h] = k
+    return start[:k], end[:k], value[:k], rowptr
+
+
+def runs4(start, end, value, rowptr, h, w):
+    """4-connected regions of the runs from :func:`row_runs`.
+
+    Returns ``(labels, n, pa, pb)``: the flattened int32 label image (1..n), the number of
+    regions and the int64 adjacency pairs ``(pa[e], pb[e])`` of different regions (0: outside).
+    """
+    nr = rowptr[h]
+    uf = np.empty(nr, dtype=np.int32)
+    for i in range(nr):
+        uf[i] = i
+    # run pairs of different value: at most nr in a row, 2 nr between rows
+    qa = np.empty(3 * nr + 1, dtype=np.int32)
+    qb = np.empty(3 * nr + 1, dtype=np.int32)
+    m = 0
+    for i in range(nr - 1):
+        if start[i + 1] != 0:
+            qa[m] = i
+            qb[m] = i + 1
+            m += 1
+    for r in range(1, h):
+        j = rowptr[r - 1]
+        jend = rowptr[r]
+        for i in range(rowptr[r], rowptr[r + 1]):
+            s = start[i]
+            e = end[i]
+            while end[j] <= s:
+                j += 1
+            k = j
+            while k < jend and start[k] < e:
+                if value[k] == value[i]:
+                    a = i
+                    while uf[a] != a:
+                        uf[a] = uf[uf[a]]
+                        a = uf[a]
+                    b = k
+                    while uf[b] != b:
+                        uf[b] = uf[uf[b]]
+                        b = uf[b]
+                    if a < b:
+                        uf[b] = a
+                    elif b < a:
+                        uf[a] = b
+                else:
+                    qa[m] = k
+                    qb[m] = i
+                    m += 1
+                k += 1
+    # uf[i] <= i for every i: one increasing sweep numbers the roots 1..n and maps the others
+    n = 0
+    for i in range(nr):
         if uf[i] == i:
-            k += 1
-            uf[i] = k
+            n += 1
+            uf[i] = n
         else:
             uf[i] = uf[uf[i]]
-    for p in range(out.shape[0]):
-        out[p] = uf[out[p]]
-    return k
+    out = np.empty(h * w, dtype=np.int32)
+    for r in range(h):
+        p = r * w
+        for i in range(rowptr[r], rowptr[r + 1]):
+            lab = uf[i]
+            out[p + start[i]:p + end[i]] = lab
+    nb = (rowptr[1] - rowptr[0]) + (rowptr[h] - rowptr[h - 1]) + 2 * h
+    pa = np.zeros(m + nb, dtype=np.int64)
+    pb = np.empty(m + nb, dtype=np.int64)
+    for e in range(m):
+        pa[e] = uf[qa[e]]
+        pb[e] = uf[qb[e]]
+    t = m
+    for i in range(rowptr[0], rowptr[1]):
+        pb[t] = uf[i]
+        t += 1
+    for i in range(rowptr[h - 1], rowptr[h]):
+        pb[t] = uf[i]
+        t += 1
+    for r in range(h):
+        pb[t] = uf[rowptr[r]]
+        pb[t + 1] = uf[rowptr[r + 1] - 1]
+        t += 2
+    return out, n, pa, pb
+
+
+def runs8(start, end, value, rowptr, h, w):
+    """8-connected regions of the runs from :func:`row_runs`; returns as :func:`runs4`."""
+    nr = rowptr[h]
+    uf = np.empty(nr, dtype=np.int32)
+    for i in range(nr):
+        uf[i] = i
+    # run pairs of different value: at most nr in a row, 4 nr between rows (runs that touch
+    # only at a corner count too)
+    qa = np.empty(5 * nr + 1, dtype=np.int32)
+    qb = np.empty(5 * nr + 1, dtype=np.int32)
+    m = 0
+    for i in range(nr - 1):
+        if start[i + 1] != 0:
+            qa[m] = i
+            qb[m] = i + 1
+            m += 1
+    for r in range(1, h):
+        j = rowptr[r - 1]
+        jend = rowptr[r]
+        for i in range(rowptr[r], rowptr[r + 1]):
+            s = start[i]
+            e = end[i]
+            while end[j] < s:
+                j += 1
+            k = j
+            while k < jend and start[k] <= e:
+                if value[k] == value[i]:
+                    a = i
+                    while uf[a] != a:
+                        uf[a] = uf[uf[a]]
+                        a = uf[a]
+                    b = k
+                    while uf[b] != b:
+                        uf[b] = uf[uf[b]]
+                        b = uf[b]
+                    if a < b:
+                        uf[b] = a
+                    elif b < a:
+                        uf[a] = b
+                else:
+                    qa[m] = k
+                    qb[m] = i
+                    m += 1
+                k += 1
+    n = 0
+    for i in range(nr):
+        if uf[i] == i:
+            n += 1
+            uf[i] = n
+        else:
+            uf[i] = uf[uf[i]]
+    out = np.empty(h * w, dtype=np.int32)
+    for r in range(h):
+        p = r * w
+        for i in range(rowptr[r], rowptr[r + 1]):
+            lab = uf[i]
+            out[p + start[i]:p + end[i]] = lab
+    nb = (rowptr[1] - rowptr[0]) + (rowptr[h] - rowptr[h - 1]) + 2 * h
+    pa = np.zeros(m + nb, dtype=np.int64)
+    pb = np.empty(m + nb, dtype=np.int64)
+    for e in range(m):
+        pa[e] = uf[qa[e]]
+        pb[e] = uf[qb[e]]
+    t = m
+    for i in range(rowptr[0], rowptr[1]):
+        pb[t] = uf[i]
+        t += 1
+    for i in range(rowptr[h - 1], rowptr[h]):
+        pb[t] = uf[i]
+        t += 1
+    for r in range(h):
+        pb[t] = uf[rowptr[r]]
+        pb[t + 1] = uf[rowptr[r + 1] - 1]
+        t += 2
+    return out, n, pa, pb

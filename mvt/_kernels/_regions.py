@@ -1,9 +1,10 @@
 """Kernel: which region of a label image encloses which, from its region adjacency graph.
 
 Hot because a label image of 2048x2048 pixels may have hundreds of thousands of regions and
-millions of adjacent pixel pairs. The wrapper ``mvt.segmentation.label.ilabel`` extracts the pairs
-of different labels of adjacent pixels (and the pairs (0, label) along the border, 0 being the
-world outside the image) with NumPy, and passes them as two int64 arrays with values 0..n.
+many repeated adjacent pairs. The wrapper ``mvt.segmentation.label.ilabel`` passes the pairs of
+different labels of touching runs (and the pairs (0, label) along the border, 0 being the world
+outside the image) from the labelling kernel ``_label``, as two int64 arrays with values 0..n;
+repeated pairs are dropped here.
 
 :func:`enclosure` builds the undirected graph, its dominator tree seen from node 0 (Cooper,
 Harvey and Kennedy's iterative algorithm) and, from it, the region enclosing each region.
@@ -22,7 +23,7 @@ def enclosure(pa, pb, n):
     (is dominated by i); otherwise 0.
     """
     m = pa.shape[0]
-    # undirected adjacency lists (CSR); duplicate pairs are harmless
+    # undirected adjacency lists (CSR)
     start = np.zeros(n + 2, dtype=np.int64)
     for e in range(m):
         start[pa[e] + 1] += 1
@@ -40,6 +41,22 @@ def enclosure(pa, pb, n):
         fill[a] += 1
         adj[fill[b]] = a
         fill[b] += 1
+    # drop repeated neighbours (a region boundary gives one pair per pixel or run): the
+    # dominator iteration below walks every list many times
+    mark = np.zeros(n + 1, dtype=np.int64)
+    t = 0
+    lo = start[0]
+    for v in range(n + 1):
+        hi = start[v + 1]
+        start[v] = t
+        for e in range(lo, hi):
+            u = adj[e]
+            if mark[u] != v + 1:
+                mark[u] = v + 1
+                adj[t] = u
+                t += 1
+        lo = hi
+    start[n + 1] = t
     # depth-first postorder from the border node 0
     po = np.zeros(n + 1, dtype=np.int64)
     order = np.zeros(n + 1, dtype=np.int64)  # nodes by increasing postorder number

@@ -1,8 +1,8 @@
 """Connected-region labelling: :func:`ilabel`.
 
-The hot loops are kernels: the labelling scan ``mvt._kernels._label`` and the enclosure graph
-``mvt._kernels._regions``; this module validates and normalises the image and documents the
-result.
+The hot loops are kernels: the run-based labelling ``mvt._kernels._label`` (which also gives the
+region adjacency pairs) and the enclosure graph ``mvt._kernels._regions``; this module validates
+and normalises the image and documents the result.
 """
 
 from __future__ import annotations
@@ -102,11 +102,14 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
     mvt labels exactly and uses the definition above (``docs/differences-from-r2.md``). The labels
     are an int32 image (Release 2: double).
 
-    The work is a compiled raster scan that gives provisional labels and records the pairs of
-    labels it joins, a union-find over those pairs (the root of each set is its smallest label,
-    that of its first pixel) and a relabelling pass, then the region adjacency graph (pairs of
-    different labels of adjacent pixels, found with NumPy), whose dominator tree is computed in
-    compiled code with the iterative algorithm of Cooper, Harvey and Kennedy.
+    The work is compiled. Every row is cut into runs (maximal horizontal segments of equal
+    value); the runs of consecutive rows that touch (share an edge, or also a corner for
+    ``connect=8``) and have the same value are united (union-find over runs, the root of a set
+    being its first run in row-major order), the regions are numbered in that order and the label
+    image is filled run by run. Runs that touch but differ in value give the region adjacency
+    graph, whose dominator tree is computed with the iterative algorithm of Cooper, Harvey and
+    Kennedy. An image with few distinct values has few runs, so the cost is little more than two
+    passes over the pixels.
 
     References
     ----------
@@ -145,35 +148,8 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
 
     h, w = im.shape
     k = load("_label", backend)
-    scan = k.label8 if connect == 8 else k.label4
-    flat, n, pa, pb, m = scan(_as_kernel_image(im).ravel(), h, w)
-    n = k.resolve(flat, n, pa, pb, m)  # relabels flat in place
-    labels = flat.reshape(h, w)
-    pa, pb = _adjacent_pairs(labels, connect)
+    start, end, value, rowptr = k.row_runs(_as_kernel_image(im).ravel(), h, w)
+    join = k.runs8 if connect == 8 else k.runs4
+    flat, n, pa, pb = join(start, end, value, rowptr, h, w)
     parents = load("_regions", backend).enclosure(pa, pb, int(n))[1:]
-    return Labels(labels, int(n), parents)
-
-
-def _adjacent_pairs(labels: np.ndarray, connect: int) -> tuple[np.ndarray, np.ndarray]:
-    """The region adjacency graph as pairs: different labels of adjacent pixels, plus
-    ``(0, label)`` for every label on the border (0 is the outside of the image)."""
-    h, w = labels.shape
-    flat = labels.ravel()
-    pa, pb = [], []
-    # neighbour of pixel p: p + 1 (right), p + w (below), p + w + 1, p + w - 1 (diagonals);
-    # on the flattened image, with the pairs that wrap around a row edge dropped
-    steps = [(1, w - 1), (w, None)]
-    if connect == 8:
-        steps += [(w + 1, w - 1), (w - 1, 0)]
-    for step, bad_col in steps:
-        if step <= 0 or step >= flat.size:
-            continue
-        idx = np.flatnonzero(flat[:-step] != flat[step:])
-        if bad_col is not None:
-            idx = idx[idx % w != bad_col]
-        pa.append(flat[idx])
-        pb.append(flat[idx + step])
-    border = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
-    pa.append(np.zeros(border.size, np.int32))
-    pb.append(border)
-    return (np.concatenate(pa).astype(np.int64), np.concatenate(pb).astype(np.int64))
+    return Labels(flat.reshape(h, w), int(n), parents)
