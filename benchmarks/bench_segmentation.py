@@ -2,7 +2,8 @@
 
 Inputs: the 2048x2048 camera picture thresholded (binary, thousands of regions: the added noise
 breaks the edges into many small regions) and quantised to 3 levels. mvt labels every region,
-background included; OpenCV and SciPy label the non-zero pixels only, so they do a little less.
+background included, and computes which region encloses which (``parents``); OpenCV and SciPy
+label the non-zero pixels only, so they do a little less.
 """
 
 from __future__ import annotations
