@@ -5,6 +5,9 @@ JupyterLab on 127.0.0.1.
   where they fail: CI installs Chromium (``.ci/run``).
 - Nothing leaves the machine: host names other than 127.0.0.1/localhost do not resolve in the
   browser, and every request to another origin is aborted.
+- The same server serves Notebook 7 (``/notebooks/...``) and Voila (``/voila/render/...``) when
+  the packages ``notebook`` and ``voila`` are installed; Notebook 7's app is exposed as
+  ``window.jupyterapp`` like Lab's.
 - One JupyterLab per test session (random free port, random token, a temporary root folder),
   stopped by its PID; every end-to-end test gets a fresh kernel.
 """
@@ -129,6 +132,7 @@ def lab():
     cmd = [sys.executable, "-m", "jupyter", "lab", "--allow-root", "--no-browser",
            "--ip=127.0.0.1", f"--port={port}", f"--IdentityProvider.token={token}",
            f"--ServerApp.root_dir={root}", "--LabApp.expose_app_in_browser=True",
+           "--JupyterNotebookApp.expose_app_in_browser=True",
            "--ServerApp.port_retries=0", "--LabApp.news_url=", "--LabApp.check_for_updates_class="
            "jupyterlab.NeverCheckForUpdate"]
     log = open(root / "lab.log", "wb")  # noqa: SIM115
