@@ -146,3 +146,13 @@ def test_transl_forms():
         mvt.transl([1, 2])
     with pytest.raises(TypeError, match="transl: argument 'y'"):
         mvt.transl(1, "a", 3)
+
+
+@given(angles)
+def test_rotation_from_vector_is_rodrigues(theta):
+    from mvt.cameras.transforms import rotation_from_vector
+
+    for axis, rot in ((0, mvt.trotx), (1, mvt.troty), (2, mvt.trotz)):
+        w = np.zeros(3)
+        w[axis] = theta
+        np.testing.assert_allclose(rotation_from_vector(w), rot(theta)[:3, :3], atol=1e-12)

@@ -10,6 +10,7 @@ import numpy as np
 
 from .._util import check_points, describe, log
 from .projection import check_camera_matrix
+from .transforms import rotation_from_vector
 
 __all__ = ["CamcaldResult", "CamcaltResult", "InvcamcalResult", "camcald", "camcalt",
            "invcamcal"]
@@ -237,16 +238,6 @@ def invcamcal(C: Any) -> InvcamcalResult:
     return InvcamcalResult(Tcam, np.array([k1, k2]), np.array([u0, v0]), delta)
 
 
-def _rotation_from_vector(w: np.ndarray) -> np.ndarray:
-    """Rodrigues' formula: the rotation by |w| radians about w."""
-    theta = float(np.sqrt(w @ w))
-    K = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-    if theta < 1e-12:
-        return np.eye(3) + K
-    K = K / theta
-    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * (K @ K)
-
-
 def _check_par(PAR: Any) -> np.ndarray:
     if PAR is None or isinstance(PAR, (str, bytes)):
         raise TypeError(f"camcalt: argument 'PAR' must be [Ncx, Nfx, dx, dy, Cx, Cy], "
@@ -399,7 +390,7 @@ def camcalt(D: Any, PAR: Any) -> CamcaltResult:
     scale_t = float(np.sqrt(tx * tx + ty * ty + tz * tz))
 
     def residuals(q: np.ndarray) -> np.ndarray:
-        Rq = _rotation_from_vector(q[0:3]) @ R
+        Rq = rotation_from_vector(q[0:3]) @ R
         t = q[3:6] * scale_t
         fq, kq = q[6] * f, q[7] / rmax2
         xq = Rq[0, 0] * xw + Rq[0, 1] * yw + t[0]
@@ -412,7 +403,7 @@ def camcalt(D: Any, PAR: Any) -> CamcaltResult:
     sol = least_squares(residuals, q0, method="lm" if 2 * len(D) >= 8 else "trf",
                         xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=2000)
     q = sol.x
-    R = _rotation_from_vector(q[0:3]) @ R
+    R = rotation_from_vector(q[0:3]) @ R
     t = q[3:6] * scale_t
     f, k1 = float(q[6] * f), float(q[7] / rmax2)
     # pose of the camera in the world: inverse of world -> camera, with z0 restored

@@ -47,6 +47,19 @@ def transl(x: float | Any = 0.0, y: float = 0.0, z: float = 0.0) -> np.ndarray:
     return T
 
 
+def rotation_from_vector(w: np.ndarray) -> np.ndarray:
+    """Rodrigues' formula: the 3x3 rotation by ``|w|`` radians about the axis ``w``.
+
+    Near ``w = 0`` it is the first-order ``I + [w]x``, so optimisers over ``w`` stay smooth.
+    """
+    theta = float(np.sqrt(w @ w))
+    K = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    if theta < 1e-12:
+        return np.eye(3) + K
+    K = K / theta
+    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * (K @ K)
+
+
 def _rot(func: str, theta: float, i: int, j: int) -> np.ndarray:
     theta = check_real(theta, func, "theta")
     c, s = math.cos(theta), math.sin(theta)

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from .._util import check_points, describe, log
+from ..cameras.transforms import rotation_from_vector
 from ._estimate import (
     apply,
     check_how,
@@ -154,15 +155,6 @@ def _sampson(F: np.ndarray, ha: np.ndarray, hb: np.ndarray) -> np.ndarray:
     return num / np.sqrt(la[:, 0] ** 2 + la[:, 1] ** 2 + lb[:, 0] ** 2 + lb[:, 1] ** 2)
 
 
-def _rot(w: np.ndarray) -> np.ndarray:
-    theta = float(np.sqrt(w @ w))
-    K = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-    if theta < 1e-12:
-        return np.eye(3) + K
-    K = K / theta
-    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * (K @ K)
-
-
 def frefine(F: Any, Pa: Any, Pb: Any) -> np.ndarray:
     """Refine a fundamental matrix by non-linear least squares under the rank-2 constraint.
 
@@ -228,7 +220,8 @@ def frefine(F: Any, Pa: Any, Pb: Any) -> np.ndarray:
     hb = np.column_stack([pb, np.ones(len(pb))])
 
     def matrix(q: np.ndarray) -> np.ndarray:
-        Fq = (U0 @ _rot(q[0:3])) @ np.diag([1.0, q[6], 0.0]) @ (_rot(q[3:6]).T @ Vt0)
+        Fq = (U0 @ rotation_from_vector(q[0:3])) @ np.diag([1.0, q[6], 0.0]) @ (
+            rotation_from_vector(q[3:6]).T @ Vt0)
         return Tb.T @ Fq @ Ta
 
     def residuals(q: np.ndarray) -> np.ndarray:
