@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
+from _kernel import kernel, kernel_until
 
 nbformat = pytest.importorskip("nbformat")
 pytest.importorskip("anywidget")
@@ -38,17 +39,6 @@ OPEN_AND_RUN = """async (path) => {
   await app.commands.execute("notebook:run-all-cells");
 }"""
 
-EXECUTE = """async (code) => {
-  const kernel = window.mvtPanel.sessionContext.session.kernel;
-  const future = kernel.requestExecute({ code, store_history: false });
-  let out = "", err = "";
-  future.onIOPub = (m) => {
-    if (m.header.msg_type === "stream") out += m.content.text;
-    if (m.header.msg_type === "error") err += m.content.ename + ": " + m.content.evalue;
-  };
-  await future.done;
-  return [out, err];
-}"""
 
 
 def run_notebook(page, lab, name, cells=None, source=None):
@@ -65,23 +55,6 @@ def run_notebook(page, lab, name, cells=None, source=None):
         nbformat.write(nb, lab.root / name)
     page.goto(f"{lab.url}/lab/tree/{name}?reset&token={lab.token}")
     page.evaluate(OPEN_AND_RUN, name)
-
-
-def kernel(page, code):
-    out, err = page.evaluate(EXECUTE, code)
-    assert not err, err
-    return out.strip()
-
-
-def kernel_until(page, code, expected, timeout=60.0):
-    """Ask the kernel until ``code`` prints ``expected`` (widget messages are asynchronous)."""
-    deadline = time.monotonic() + timeout
-    while True:
-        got = kernel(page, code)
-        if got == expected or time.monotonic() > deadline:
-            assert got == expected
-            return
-        time.sleep(0.2)
 
 
 def shown(page, selector):

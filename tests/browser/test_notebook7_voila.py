@@ -6,9 +6,9 @@ the readout ``(x, y) = value`` is read from the page (and, in Notebook 7, from t
 from __future__ import annotations
 
 import os
-import time
 
 import pytest
+from _kernel import kernel_until
 
 nbformat = pytest.importorskip("nbformat")
 pytest.importorskip("anywidget")
@@ -44,17 +44,6 @@ OPEN_AND_RUN = """async (path) => {
   await app.commands.execute("notebook:run-all-cells");
 }"""
 
-EXECUTE = """async (code) => {
-  const kernel = window.mvtPanel.sessionContext.session.kernel;
-  const future = kernel.requestExecute({ code, store_history: false });
-  let out = "", err = "";
-  future.onIOPub = (m) => {
-    if (m.header.msg_type === "stream") out += m.content.text;
-    if (m.header.msg_type === "error") err += m.content.ename + ": " + m.content.evalue;
-  };
-  await future.done;
-  return [out, err];
-}"""
 
 
 def _need(module):
@@ -109,23 +98,6 @@ def own_errors(page):
     page.on("pageerror", lambda e: errors.append(e.stack or str(e)))
     return lambda: [e for e in errors
                     if "/static/notebook/" not in (e.splitlines()[1:2] or [""])[0]]
-
-
-def kernel(page, code):
-    out, err = page.evaluate(EXECUTE, code)
-    assert not err, err
-    return out.strip()
-
-
-def kernel_until(page, code, expected, timeout=30.0):
-    """Ask the kernel until ``code`` prints ``expected`` (widget messages are asynchronous)."""
-    deadline = time.monotonic() + timeout
-    while True:
-        got = kernel(page, code)
-        if got == expected or time.monotonic() > deadline:
-            assert got == expected
-            return
-        time.sleep(0.2)
 
 
 def test_idisp_readout_in_notebook7(page, lab):
