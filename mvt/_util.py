@@ -270,6 +270,12 @@ def merge_params(cls: type, params: Any, kw: dict[str, Any], func: str) -> Any:
 
 
 def round_half_away(x: Any) -> np.ndarray:
-    """Round halves away from zero, as MATLAB's ``round`` (``numpy.round`` rounds them to even)."""
+    """Round halves away from zero, as MATLAB's ``round`` (``numpy.round`` rounds them to even).
+
+    Exact for every double: ``floor(|x| + 0.5)`` is not, as ``0.49999999999999994 + 0.5`` rounds
+    up to 1.0, while ``x - trunc(x)`` is always exact.
+    """
     x = np.asarray(x, dtype=np.float64)
-    return np.sign(x) * np.floor(np.abs(x) + 0.5)
+    t = np.trunc(x)
+    with np.errstate(invalid="ignore"):  # inf - inf: infinities stay as they are
+        return t + np.where(np.abs(x - t) >= 0.5, np.sign(x), 0.0)

@@ -71,6 +71,10 @@ def test_check_points():
 def test_round_half_away_matches_matlab():
     np.testing.assert_array_equal(round_half_away([-2.5, -1.5, -0.5, 0.5, 1.5, 2.5, 0.4]),
                                   [-3, -2, -1, 1, 2, 3, 0])
+    # the doubles next to 0.5, and 2^52 - 0.5, where adding 0.5 before flooring rounds wrongly
+    below = 0.49999999999999994
+    np.testing.assert_array_equal(round_half_away([below, -below, 2.0**52 - 0.5, np.inf, -np.inf]),
+                                  [0, 0, 2.0**52, np.inf, -np.inf])
 
 
 def test_record_array():

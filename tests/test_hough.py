@@ -259,3 +259,42 @@ def test_houghshow_and_overlay(squares):
     np.testing.assert_allclose(lines[0].get_ydata(), 190.2381, atol=1e-3)
     v = mvt.houghoverlay([[100, math.pi / 2]])[0]
     np.testing.assert_allclose(v.get_xdata(), 100, atol=1e-9)
+
+
+def test_vote_rounding_at_halves(backend):
+    # Offsets at, and one ulp either side of, every half from -3.5 to 40.5, plus the double just
+    # below 0.5, where ti + 0.5 rounds up to 1.0: each must land in MATLAB's round(d) row.
+    halves = np.arange(-4, 41) + 0.5
+    d = np.concatenate([halves, np.nextafter(halves, np.inf), np.nextafter(halves, -np.inf),
+                        [0.49999999999999994, -0.49999999999999994, 0.0, -0.0]])
+    w = np.arange(1.0, d.size + 1)
+    h = load("_hough", backend).hough_vote(np.zeros(d.size), d, w, np.ones(1), np.zeros(1),
+                                           0.0, 1.0, 40)
+    rows = mvt._util.round_half_away(d).astype(int)
+    keep = (rows >= 0) & (rows < 40)
+    expected = np.bincount(rows[keep], weights=w[keep], minlength=40)
+    assert np.array_equal(h[:, 0], expected)
+
+
+def test_edge_points_backends(backend):
+    rng = np.random.default_rng(3)
+    mag = rng.normal(size=(23, 31))
+    for border in (0, 1, 4, 12, 16):
+        x, y, w = load("_hough", backend).edge_points(mag, 0.8, border)
+        inner = np.zeros(mag.shape, bool)
+        inner[border:23 - border, border:31 - border] = True
+        rows, cols = np.nonzero((np.abs(mag) > 0.8) & inner)
+        assert np.array_equal(x, cols) and np.array_equal(y, rows)
+        assert np.array_equal(w, np.abs(mag[rows, cols]))
+
+
+def test_ihough_same_on_both_paths(monkeypatch):
+    # ihough picks its edge points in the kernel when compiled and in NumPy otherwise.
+    import mvt.hough.transform as T
+
+    im = mvt.isobel(mvt.testpattern("squares", 64, 16, 8))
+    im[3, 5] = -im.max()  # a negative edge value votes with its magnitude
+    a = mvt.ihough(im, Nd=64, Nth=30, border=2)
+    monkeypatch.setattr(T, "BACKEND", "python" if T.BACKEND == "pythran" else "pythran")
+    b = mvt.ihough(im, Nd=64, Nth=30, border=2)
+    assert np.array_equal(a.h, b.h)

@@ -5,7 +5,33 @@ Hot because every edge point votes once per angle: a 2048x2048 edge image has of
 """
 
 #pythran export hough_vote(float[], float[], float[], float[], float[], float, float, int)
+#pythran export edge_points(float[:, :], float, int)
 import numpy as np
+
+
+def edge_points(mag, thresh, border):
+    """Columns, rows and values of the pixels with ``|mag| > thresh`` at least ``border`` pixels
+    from every edge of the image, in row-major order (as ``numpy.nonzero``)."""
+    n = mag.shape[0]
+    m = mag.shape[1]
+    count = 0
+    for i in range(border, n - border):
+        for j in range(border, m - border):
+            if abs(mag[i, j]) > thresh:
+                count += 1
+    x = np.empty(count)
+    y = np.empty(count)
+    w = np.empty(count)
+    k = 0
+    for i in range(border, n - border):
+        for j in range(border, m - border):
+            v = abs(mag[i, j])
+            if v > thresh:
+                x[k] = j
+                y[k] = i
+                w[k] = v
+                k += 1
+    return x, y, w
 
 
 def hough_vote(x, y, w, costh, sinth, dmin, dinc, nd):
@@ -37,10 +63,14 @@ def hough_vote(x, y, w, costh, sinth, dmin, dinc, nd):
                 t[i] = (yb[i] * ck + xb[i] * sk - dmin) / dinc
             for i in range(nb):
                 ti = t[i]
-                if ti > -0.5:  # round(ti) >= 0; round(-0.5) = -1 is dropped
-                    r = int(ti)  # truncation: floor for ti >= 0, and 0 for -0.5 < ti < 0
-                    if ti - r >= 0.5:  # exact half-away rounding (ti + 0.5 can round up)
-                        r += 1
+                # MATLAB round(ti), exactly: for ti >= 0.5, ti + 0.5 is exact or rounds to a
+                # value with the same integer part; below 0.5 it can round up to 1
+                # (0.49999999999999994 + 0.5 == 1.0), so (-0.5, 0.5) is taken on its own.
+                # round(-0.5) = -1 and everything below is dropped.
+                if ti >= 0.5:
+                    r = int(ti + 0.5)
                     if r < nd:
                         row[r] += wb[i]
+                elif ti > -0.5:
+                    row[0] += wb[i]
     return ht.T.copy()

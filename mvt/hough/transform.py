@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from .._kernels import BACKEND, load
 from .._util import check_image, check_int, check_points, check_real, describe, merge_params
 
 __all__ = ["HoughAccumulator", "HoughParams", "ihough", "ihough_xy"]
@@ -133,18 +134,21 @@ def ihough_xy(xyz: Any, drange: Any, Nth: int) -> HoughAccumulator:
     ----------
     Machine Vision Toolbox Release 2 manual: ihough, ihough_xy.
     """
-    from .._kernels import load
-
     pts = check_points(xyz, "ihough_xy", "xyz", ncols=(2, 3))
     nth = check_int(Nth, "ihough_xy", "Nth", min=1)
     dmin, dmax, nd = _drange(drange)
+    w = pts[:, 2] if pts.shape[1] == 3 else np.ones(len(pts))
+    return _vote(pts[:, 0], pts[:, 1], w, dmin, dmax, nd, nth)
+
+
+def _vote(x: np.ndarray, y: np.ndarray, w: np.ndarray, dmin: float, dmax: float, nd: int,
+          nth: int) -> HoughAccumulator:
+    """The accumulator of validated points ``x, y`` with weights ``w`` (float64 vectors)."""
     dinc = (dmax - dmin) / (nd - 1)
     theta = np.arange(nth, dtype=np.float64) * (math.pi / nth)
-    x = np.ascontiguousarray(pts[:, 0])
-    y = np.ascontiguousarray(pts[:, 1])
-    w = np.ascontiguousarray(pts[:, 2]) if pts.shape[1] == 3 else np.ones(len(pts))
-    h = load("_hough").hough_vote(x, y, w, np.cos(theta), np.sin(theta), float(dmin),
-                                  float(dinc), np.int64(nd))
+    h = load("_hough").hough_vote(*(np.ascontiguousarray(v, dtype=np.float64) for v in (x, y, w)),
+                                  np.cos(theta), np.sin(theta), float(dmin), float(dinc),
+                                  np.int64(nd))
     d = dmin + np.arange(nd, dtype=np.float64) * dinc
     return HoughAccumulator(h, theta, d)
 
@@ -217,14 +221,18 @@ def ihough(edges: Any = None, params: HoughParams | None = None, **kw: Any) -> A
     nr, nc = im.shape
     if nr < 2:
         raise ValueError(f"ihough: argument 'edges' needs at least 2 rows, got {describe(im)}")
-    mag = np.abs(im.astype(np.float64))
-    if not np.all(np.isfinite(mag)):
+    a = np.ascontiguousarray(im, dtype=np.float64)
+    lo, hi = float(a.min()), float(a.max())  # NaN propagates to both
+    if not (math.isfinite(lo) and math.isfinite(hi)):
         raise ValueError("ihough: argument 'edges' contains NaN or infinite values")
-    b = int(p.border)
-    inner = np.zeros(mag.shape, dtype=bool)
+    thresh = p.edgeThresh * max(abs(lo), abs(hi))
     # The manual: pixels within `border` of the edge do not vote, `border` on every side (Release 2
     # kept 1-based border <= col <= ncols - border, one pixel fewer on the top and left).
-    inner[b:nr - b, b:nc - b] = True
-    rows, cols = np.nonzero((mag > p.edgeThresh * mag.max()) & inner)
-    xyz = np.column_stack([cols, rows, mag[rows, cols]]).astype(np.float64)
-    return ihough_xy(xyz, [0, nr - 1, p.Nd], p.Nth)
+    b = int(p.border)
+    if BACKEND == "pythran":  # one pass, no image-sized temporaries
+        x, y, w = load("_hough").edge_points(a, float(thresh), np.int64(b))
+    else:  # the same in NumPy: the plain Python loop would visit every pixel in the interpreter
+        inner = np.abs(a[b:nr - b, b:nc - b])
+        rows, cols = np.nonzero(inner > thresh)
+        x, y, w = cols + b, rows + b, inner[rows, cols]
+    return _vote(x, y, w, 0.0, nr - 1, p.Nd, p.Nth)
