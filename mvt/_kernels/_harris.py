@@ -71,8 +71,9 @@ def harris_separable(im, kc, kr, g, k, harris):
     planes, each ``(H, W)`` float64; the same numbers, up to rounding order, as
     :func:`conv_cols`, :func:`conv_rows` and :func:`strength` applied in turn. The image is
     processed in bands of rows so that the intermediates stay in the cache; each band
-    recomputes the few products rows its smoothing needs above and below it. Every inner loop
-    runs along a row (contiguous, vectorisable).
+    recomputes the few products rows its smoothing needs above and below it. All the work is
+    whole-row array expressions (contiguous, vectorisable); zero taps are skipped and the others
+    taken two per pass down the columns, so that each row is read and written fewer times.
     """
     P = im.shape[0]
     n = im.shape[1]
@@ -103,75 +104,60 @@ def harris_separable(im, kc, kr, g, k, harris):
         A[:p1 - p0] = 0.0
         B[:p1 - p0] = 0.0
         X[:p1 - p0] = 0.0
-        # the gradient products of rows p0..p1-1, summed over the planes
         for p in range(P):
             for i in range(p0, p1):
-                _col_at(im[p], i, kc, cc, n, tc)
-                _col_at(im[p], i, kr, cr, n, tr)
-                _row_conv(tc, kr, cr, m, ix)
-                _row_conv(tr, kc, cc, m, iy)
-                ia = A[i - p0]
-                ib = B[i - p0]
-                ixx = X[i - p0]
-                for q in range(m):
-                    ia[q] += ix[q] * ix[q]
-                    ib[q] += iy[q] * iy[q]
-                    ixx[q] += ix[q] * iy[q]
-        # smoothing (down the columns, then along the rows) and the strength of rows r0..r1-1
+                _vconv(im[p], i, kc, cc, n, tc)
+                _vconv(im[p], i, kr, cr, n, tr)
+                _hconv(tc, kr, cr, m, ix)
+                _hconv(tr, kc, cc, m, iy)
+                A[i - p0] += ix * ix
+                B[i - p0] += iy * iy
+                X[i - p0] += ix * iy
         for i in range(r0, r1):
-            va[:] = 0.0
-            vb[:] = 0.0
-            vx[:] = 0.0
-            for j in range(g.shape[0]):
-                src = i + cg - j
-                if 0 <= src < n:
-                    gj = g[j]
-                    sa_ = A[src - p0]
-                    sb_ = B[src - p0]
-                    sx_ = X[src - p0]
-                    for q in range(m):
-                        va[q] += gj * sa_[q]
-                        vb[q] += gj * sb_[q]
-                        vx[q] += gj * sx_[q]
+            _vconv(A, i - p0, g, cg, p1 - p0, va)
+            _vconv(B, i - p0, g, cg, p1 - p0, vb)
+            _vconv(X, i - p0, g, cg, p1 - p0, vx)
+            _hconv(va, g, cg, m, a[i])
+            _hconv(vb, g, cg, m, b[i])
+            _hconv(vx, g, cg, m, c[i])
             ai = a[i]
             bi = b[i]
             ci = c[i]
-            _row_conv(va, g, cg, m, ai)
-            _row_conv(vb, g, cg, m, bi)
-            _row_conv(vx, g, cg, m, ci)
-            Ci = C[i]
-            for q in range(m):
-                det = ai[q] * bi[q] - ci[q] * ci[q]
-                t = ai[q] + bi[q]
-                if harris:
-                    Ci[q] = det - k * t * t
-                elif t != 0.0:
-                    Ci[q] = det / t
+            t = ai + bi
+            if harris:
+                C[i] = ai * bi - ci * ci - k * t * t
+            else:
+                C[i] = np.where(t != 0.0, (ai * bi - ci * ci) / np.where(t != 0.0, t, 1.0), 0.0)
     return C, a, b, c
 
 
-def _col_at(img, i, k, c, n, out):
-    """``out[q] = sum_j k[j] img[i + c - j, q]`` with zeros outside rows ``0..n-1``."""
+def _vconv(img, i, k, c, n, out):
+    """out = sum_j k[j] img[i + c - j] (rows; zeros outside), two taps per pass."""
     out[:] = 0.0
-    for j in range(k.shape[0]):
-        src = i + c - j
-        if 0 <= src < n:
-            kj = k[j]
-            row = img[src]
-            for q in range(out.shape[0]):
-                out[q] += kj * row[q]
+    L = k.shape[0]
+    j0 = max(0, i + c - n + 1)
+    j1 = min(L, i + c + 1)
+    j = j0
+    while j < j1:
+        if k[j] == 0.0:
+            j += 1
+        elif j + 1 < j1 and k[j + 1] != 0.0:
+            out[:] += k[j] * img[i + c - j] + k[j + 1] * img[i + c - j - 1]
+            j += 2
+        else:
+            out[:] += k[j] * img[i + c - j]
+            j += 1
 
 
-def _row_conv(v, k, c, m, out):
-    """``out[q] = sum_j k[j] v[q + c - j]`` with zeros outside ``0..m-1``."""
+def _hconv(v, k, c, m, out):
+    """out[q] = sum_j k[j] v[q + c - j] (zeros outside 0..m-1)."""
     out[:] = 0.0
     for j in range(k.shape[0]):
         off = c - j
         lo = max(0, -off)
         hi = min(m, m - off)
-        kj = k[j]
-        for q in range(lo, hi):
-            out[q] += kj * v[q + off]
+        if lo < hi and k[j] != 0.0:
+            out[lo:hi] += k[j] * v[lo + off:hi + off]
 
 
 def strength(a, b, c, k, harris):
