@@ -193,9 +193,11 @@ def local_maxima(C, e, lower):
     for i in range(g, n - g):
         for q in range(g, m - g):
             v = C[i, q]
-            if v >= lower and (v > C[i - 1, q - 1] and v > C[i - 1, q] and v > C[i - 1, q + 1]
-                    and v > C[i, q - 1] and v > C[i, q + 1]
-                    and v > C[i + 1, q - 1] and v > C[i + 1, q] and v > C[i + 1, q + 1]):
+            # & rather than and: no branch per comparison (each goes either way about half the
+            # time), one well-predicted branch per pixel
+            if ((v >= lower) & (v > C[i - 1, q - 1]) & (v > C[i - 1, q]) & (v > C[i - 1, q + 1])
+                    & (v > C[i, q - 1]) & (v > C[i, q + 1])
+                    & (v > C[i + 1, q - 1]) & (v > C[i + 1, q]) & (v > C[i + 1, q + 1])):
                 if count == cap:
                     cap = 2 * cap + 1024
                     nr = np.zeros(cap, dtype=np.int64)
