@@ -7,7 +7,7 @@ outputs, errors) are in ``CONVENTIONS.md`` of the project.
 
 ``import mvt`` is cheap: each chapter's subpackage is imported on first use of one of its names.
 ``mvt.BACKEND`` says whether the compiled (``"pythran"``) or plain Python (``"python"``) kernels
-are in use.
+are in use, ``mvt.SIMD`` which compiled build (``"avx2"`` or ``"baseline"``; ``"none"``).
 """
 
 from __future__ import annotations
@@ -45,14 +45,14 @@ del _pkg, _names, _name
 _SUBPACKAGES = sorted(set(_SUBPACKAGE_OF.values()) | {"widgets"})
 _PRIVATE_MODULES = {"_data", "_kernels", "_records", "_util"}
 
-__all__ = sorted(_SUBPACKAGE_OF) + ["BACKEND"]
+__all__ = sorted(_SUBPACKAGE_OF) + ["BACKEND", "SIMD"]
 
 
 def __getattr__(name: str) -> Any:
-    if name == "BACKEND":
-        from ._kernels import BACKEND
+    if name in ("BACKEND", "SIMD"):
+        from . import _kernels
 
-        return BACKEND
+        return getattr(_kernels, name)
     if name in _SUBPACKAGES or name in _PRIVATE_MODULES:
         return importlib.import_module(f"{__name__}.{name}")
     try:

@@ -115,4 +115,5 @@ from .segmentation import trainseg as trainseg
 
 __version__: str
 BACKEND: str
+SIMD: str
 __all__: list[str]

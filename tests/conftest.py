@@ -1,7 +1,8 @@
 """Shared test set-up.
 
 - ``backend`` fixture: runs a test once with each kernel backend that is available
-  (``mvt._kernels.load(name, backend)``); with ``MVT_REQUIRE_COMPILED=1`` both must be.
+  (``mvt._kernels.load(name, backend)``); with ``MVT_REQUIRE_COMPILED=1`` the compiled ones must
+  be. Where the AVX2 builds run, ``"pythran"`` is those and ``"pythran-baseline"`` the others.
 - hypothesis profiles: ``default`` for ``make test``, ``fuzz`` (``MVT_FUZZ_EXAMPLES``) for
   ``make fuzz``.
 """
@@ -29,11 +30,13 @@ def pytest_configure(config):
 
 
 def _backends() -> list[str]:
-    from mvt._kernels import _compiled
+    from mvt._kernels import SIMD, _compiled
 
     names = ["python"]
     if _compiled("_pnm") is not None or os.environ.get("MVT_REQUIRE_COMPILED") == "1":
         names.insert(0, "pythran")
+        if SIMD == "avx2":  # the AVX2 builds are "pythran"; test the baseline builds too
+            names.insert(1, "pythran-baseline")
     return names
 
 

@@ -74,6 +74,34 @@ def test_import_is_cheap():
 
 def test_backend_is_reported():
     assert mvt.BACKEND in ("pythran", "python")
+    assert mvt.SIMD in (("avx2", "baseline") if mvt.BACKEND == "pythran" else ("none",))
+
+
+def _simd_kernels() -> list[str]:
+    text = (ROOT / "mvt" / "_kernels" / "meson.build").read_text()
+    return re.findall(r"'(\w+)'", re.search(r"simd_kernels = \[(.*?)\]", text, re.S).group(1))
+
+
+def test_avx2_builds_load_where_the_processor_has_avx2():
+    from mvt._kernels import _compiled, load
+
+    if mvt.SIMD != "avx2":
+        pytest.skip(f"SIMD is {mvt.SIMD!r}")
+    assert _simd_kernels()
+    for k in _simd_kernels():
+        assert load(k).__name__ == f"mvt._kernels.{k}_avx2", k
+        assert load(k, "pythran-baseline").__name__ == f"mvt._kernels.{k}", k
+        assert _compiled(k) is not None
+
+
+def test_simd_flag_selects_the_baseline_builds():
+    code = "import mvt, mvt._kernels as K; print(mvt.SIMD, K.load('_sepconv').__name__)"
+    env = {"MVT_SIMD": "baseline", "PATH": "/usr/bin:/bin"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                         check=True)
+    expected = ("baseline mvt._kernels._sepconv" if mvt.BACKEND == "pythran"
+                else "none mvt._kernels._sepconv_py")
+    assert out.stdout.strip() == expected
 
 
 def test_pure_python_flag_forces_plain_kernels():

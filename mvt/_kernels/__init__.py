@@ -11,6 +11,11 @@ fallback. :func:`load` picks one:
 ``BACKEND`` is ``"pythran"`` when the compiled kernels are in use and ``"python"`` otherwise. It is
 decided once, from the probe kernel ``_pnm``, so that every kernel of a session uses one backend.
 
+Some kernels are also built for AVX2 (``NAME_avx2``, see ``meson.build``). ``SIMD`` is ``"avx2"``
+when the processor runs that code (the ``_cpu`` probe) and ``"baseline"`` otherwise, or when
+``MVT_SIMD=baseline`` asks for the baseline builds; ``"none"`` with the plain Python kernels. Both
+builds give the same numbers (no fused multiply-adds), only faster.
+
 Kernels do not check bounds when compiled: a kernel is only ever called by a wrapper that has
 validated and normalised its arguments (dtype, contiguity, shape, index ranges).
 """
@@ -22,7 +27,10 @@ import importlib.machinery
 import os
 from types import ModuleType
 
-__all__ = ["BACKEND", "load"]
+__all__ = ["BACKEND", "BACKENDS", "SIMD", "load"]
+
+# the names load() takes
+BACKENDS = ("pythran", "pythran-baseline", "python")
 
 _EXTENSION_SUFFIXES = tuple(importlib.machinery.EXTENSION_SUFFIXES)
 
@@ -54,8 +62,10 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     ----------
     name : str
         Kernel module name, e.g. ``"_pnm"``.
-    backend : {"pythran", "python"}, optional
-        Ask for one backend explicitly (the tests compare both).
+    backend : {"pythran", "pythran-baseline", "python"}, optional
+        Ask for one backend explicitly (the tests compare them). ``"pythran"`` is the fastest
+        build this processor runs (AVX2 where :data:`SIMD` says so); ``"pythran-baseline"`` the
+        build for every processor of the architecture.
 
     Raises
     ------
@@ -66,8 +76,12 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     backend = BACKEND if backend is None else backend
     if backend == "python":
         return _plain(name)
-    if backend != "pythran":
-        raise ValueError(f"load: backend must be 'pythran' or 'python', got {backend!r}")
+    if backend not in BACKENDS:
+        raise ValueError(f"load: backend must be one of {BACKENDS}, got {backend!r}")
+    if backend == "pythran" and SIMD == "avx2":
+        module = _compiled(name + "_avx2")
+        if module is not None:
+            return module  # else: a kernel with a baseline build only
     module = _compiled(name)
     if module is None:
         raise ImportError(
@@ -93,3 +107,18 @@ def _decide_backend() -> str:
 
 
 BACKEND: str = _decide_backend()
+
+
+def _decide_simd() -> str:
+    if BACKEND != "pythran":
+        return "none"
+    if os.environ.get("MVT_SIMD", "").strip().lower() == "baseline":
+        return "baseline"
+    try:
+        from . import _cpu
+    except ImportError:  # not x86-64, or built without the AVX2 variants
+        return "baseline"
+    return "avx2" if _cpu.avx2() else "baseline"
+
+
+SIMD: str = _decide_simd()

@@ -20,6 +20,20 @@ kernels = [
   '_moments',
 ]
 
+# The kernels whose loops gain from wider vectors are also compiled with AVX2 on x86-64, as
+# NAME_avx2; load() imports that build only where _cpu.avx2() says the processor runs it, so a
+# wheel still runs on every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so both
+# builds (and the plain Python) round alike.
+simd_kernels = ['_sepconv', '_morph', '_harris', '_match']
+avx2_args = []
+if use_pythran and host_machine.cpu_family() == 'x86_64'
+  cxx = meson.get_compiler('cpp')
+  if cxx.has_argument('-mavx2') and cxx.has_argument('-ffp-contract=off')
+    avx2_args = ['-mavx2', '-ffp-contract=off']
+    py.extension_module('_cpu', '_cpu.cpp', install: true, subdir: 'mvt/_kernels')
+  endif
+endif
+
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')
 foreach k : kernels
   fs.copyfile(k + '.py', k + '_py.py', install: true,
@@ -29,5 +43,13 @@ foreach k : kernels
                         command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
     py.extension_module(k, cpp, dependencies: pythran_dep, override_options: ['optimization=3'],
                         install: true, subdir: 'mvt/_kernels')
+    if avx2_args.length() > 0 and simd_kernels.contains(k)
+      # pythran names the module after its output file: PyInit_NAME_avx2
+      cpp_avx2 = custom_target(k + '_avx2_cpp', input: k + '.py', output: k + '_avx2.cpp',
+                               command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
+      py.extension_module(k + '_avx2', cpp_avx2, dependencies: pythran_dep, cpp_args: avx2_args,
+                          override_options: ['optimization=3'], install: true,
+                          subdir: 'mvt/_kernels')
+    endif
   endif
 endforeach

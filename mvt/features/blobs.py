@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from .._kernels import BACKENDS
 from .._records import RecordArray
 from .._util import check_choice, check_image, check_real, describe, log
 from .moments import _ellipse
@@ -72,7 +73,7 @@ def iblobs(
         Pixel aspect ratio, pixel height / pixel width, > 0. The ellipse (``a``, ``b``,
         ``theta``, ``shape``) is computed with y scaled by it, in units of the pixel width; the
         area, centroid, raw moments and bounding box stay in pixels.
-    backend : {"pythran", "python"}, optional
+    backend : {"pythran", "pythran-baseline", "python"}, optional
         Kernel backend (for tests).
 
     Returns
@@ -132,7 +133,7 @@ def iblobs(
         raise TypeError(f"iblobs: argument 'greyscale' must be a bool, got {describe(greyscale)}")
     aspect = check_real(aspect, "iblobs", "aspect", positive=True)
     if backend is not None:
-        check_choice(backend, ("pythran", "python"), "iblobs", "backend")
+        check_choice(backend, BACKENDS, "iblobs", "backend")
 
     from .._kernels import load
 

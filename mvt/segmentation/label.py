@@ -11,6 +11,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from .._kernels import BACKENDS
 from .._util import check_choice, check_image, describe
 
 __all__ = ["Labels", "ilabel"]
@@ -67,7 +68,7 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
     connect : {4, 8}, default 4
         Connectivity: 4 joins pixels that share an edge, 8 also pixels that share a corner. The
         same connectivity applies to every value, background included (as in Release 2).
-    backend : {"pythran", "python"}, optional
+    backend : {"pythran", "pythran-baseline", "python"}, optional
         Kernel backend (for tests); default :data:`mvt.BACKEND`.
 
     Returns
@@ -140,7 +141,7 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
     im = check_image(im, "ilabel", ndim=(2,))
     connect = _check_connect(connect, "ilabel")
     if backend is not None:
-        check_choice(backend, ("pythran", "python"), "ilabel", "backend")
+        check_choice(backend, BACKENDS, "ilabel", "backend")
     if im.size >= 2**31 - 1:
         raise ValueError(f"ilabel: argument 'im' has too many pixels for int32 labels, "
                          f"got {describe(im)}")
