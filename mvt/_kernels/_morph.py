@@ -37,6 +37,7 @@ a C-contiguous array that the wrapper has padded so that every index used here i
 #pythran export min_runs(float64[:,:], int64[:,:], int64[:], float64[:,:])
 #pythran export sum_rows(float64[:,:], int, float64[:,:])
 #pythran export sum_cols(float64[:,:], int, float64[:,:])
+#pythran export rect_minmax(uint8[:,:],int64[:],int64[:],int64[:],uint8[:],int,int,bool,uint8[:,:])
 #pythran export sum_runs(float64[:,:], int64[:,:], int64[:], float64[:,:])
 #pythran export moments_exact(float64[:,:],uint8[:,:],int64[:,:],int64[:],int64[:],float64[:,:])
 import numpy as np
@@ -119,6 +120,63 @@ def min_cols(a, n, out):
             u = h[y, x]
             v = g[y + n - 1, x]
             out[y, x] = v if v < u else u
+
+
+def rect_minmax(a, rowmap, left, right, fill, n, m, ismax, out):
+    """out[y, x] = min (max if ``ismax``) over the n x m window at (y, x) of the padded image,
+    in one pass and without the padded copy: for small windows (n, m <= SHORT), uint8 only
+    (its loops take the C++ compiler minutes per dtype; other dtypes use min_rows/min_cols).
+
+    Padded row ``r`` is image row ``rowmap[r]``, or ``fill[0]`` throughout where that is -1;
+    its first ``len(left)`` samples are the image columns ``left`` and its last ``len(right)``
+    the columns ``right`` (``fill[0]`` where -1), the image row in between. Each padded row is
+    reduced along the row once, into a ring of the last n rows, and each output row is the
+    minimum of the ring: no image-sized intermediate. Scalar loops with non-negative indices
+    (the C++ compiler vectorises them; whole-row expressions on row views did not).
+    """
+    w = a.shape[1]
+    hout, wout = out.shape
+    nl = left.shape[0]
+    nr = right.shape[0]
+    buf = np.empty(nl + w + nr, a.dtype)
+    ring = np.empty((n, wout), a.dtype)
+    f = fill[0]
+    for r in range(hout + n - 1):
+        src = rowmap[r]
+        if src < 0:
+            buf[:] = f
+        else:
+            for j in range(nl):
+                buf[j] = f if left[j] < 0 else a[src, left[j]]
+            for x in range(w):
+                buf[nl + x] = a[src, x]
+            for j in range(nr):
+                buf[nl + w + j] = f if right[j] < 0 else a[src, right[j]]
+        q = r % n
+        for x in range(wout):
+            ring[q, x] = buf[x]
+        for k in range(1, m):
+            if ismax:
+                for x in range(wout):
+                    v = buf[x + k]
+                    ring[q, x] = v if v > ring[q, x] else ring[q, x]
+            else:
+                for x in range(wout):
+                    v = buf[x + k]
+                    ring[q, x] = v if v < ring[q, x] else ring[q, x]
+        if r >= n - 1:
+            y = r - n + 1
+            for x in range(wout):
+                out[y, x] = ring[0, x]
+            for k in range(1, n):
+                if ismax:
+                    for x in range(wout):
+                        v = ring[k, x]
+                        out[y, x] = v if v > out[y, x] else out[y, x]
+                else:
+                    for x in range(wout):
+                        v = ring[k, x]
+                        out[y, x] = v if v < out[y, x] else out[y, x]
 
 
 def min_runs(a, runs, lengths, out):

@@ -130,6 +130,33 @@ def pad(plane: np.ndarray, se: SE, edge: str, fill: Any = 0) -> np.ndarray:
     return np.pad(plane, widths, mode="constant", constant_values=fill)
 
 
+def pad_maps(shape: tuple[int, int], se: SE,
+             edge: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where each sample of :func:`pad`'s result comes from, without making it.
+
+    Returns ``(rowmap, left, right)`` (int64): padded row ``r`` is image row ``rowmap[r]``; its
+    first ``len(left)`` samples are image columns ``left``, its last ``len(right)`` the columns
+    ``right``, and the image row lies in between; -1 is the fill value ('none').
+    """
+    h, w = shape
+    if edge == "trim":
+        return np.arange(h, dtype=np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64)
+    n, m = se.shape
+    oy, ox = se.origin
+    rows = np.arange(-oy, h + n - 1 - oy, dtype=np.int64)
+    left = np.arange(-ox, 0, dtype=np.int64)
+    right = np.arange(w, w + m - 1 - ox, dtype=np.int64)
+
+    def source(i: np.ndarray, size: int) -> np.ndarray:
+        if edge == "border":
+            return np.clip(i, 0, size - 1)
+        if edge == "wrap":
+            return i % size
+        return np.where((i >= 0) & (i < size), i, -1)
+
+    return source(rows, h), source(left, w), source(right, w)
+
+
 def valid_padded(shape: tuple[int, int], se: SE, edge: str) -> np.ndarray:
     """uint8 array, padded like :func:`pad`: 1 where a sample is an image pixel, 0 outside."""
     return pad(np.ones(shape, np.uint8), se, edge, 0)

@@ -23,11 +23,13 @@ from typing import Any
 import numpy as np
 
 from .._util import check_choice, check_image, check_int
-from ._window import SE, check_edge, check_no_nan, out_shape, pad, parse_se, per_plane
+from ._window import SE, check_edge, check_no_nan, out_shape, pad, pad_maps, parse_se, per_plane
 
 __all__ = ["iclose", "imorph", "iopen"]
 
 # Working dtypes of the kernel, and how every other dtype maps onto one of them exactly.
+# Windows up to this size in each direction are reduced directly (mvt/_kernels/_morph.py SHORT)
+_SHORT = 8
 _KERNEL_DTYPES = {np.dtype(t) for t in (np.uint8, np.uint16, np.int32, np.int64, np.float32,
                                           np.float64)}
 
@@ -81,6 +83,14 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
 
     k = load("_morph", backend)
     hout, wout = out_shape(work.shape, se, edge, func)
+    n, m = se.shape
+    if se.is_rectangle and n <= _SHORT and m <= _SHORT and work.dtype == np.uint8:
+        # small rectangles (uint8 and bool): one pass with a ring of rows, no padded copy and
+        # no reversal
+        out = np.empty((hout, wout), work.dtype)
+        fill = np.array([_bottom(work.dtype) if maximum else _top(work.dtype)], work.dtype)
+        k.rect_minmax(work, *pad_maps(work.shape, se, edge), fill, n, m, maximum, out)
+        return out
     if maximum:
         p = pad(work, se, edge, _bottom(work.dtype))
         if p is work:
@@ -88,7 +98,6 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
         _reverse_inplace(p)
     else:
         p = pad(work, se, edge, _top(work.dtype))
-    n, m = se.shape
     if se.is_rectangle:
         if m > 1:
             rows = np.empty((p.shape[0], wout), work.dtype)
