@@ -110,3 +110,15 @@ def test_pure_python_flag_forces_plain_kernels():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
                          check=True)
     assert out.stdout.strip() == "python"
+
+
+def test_kernel_lookups_are_cached():
+    # load() looks for NAME_avx2 first; a failed import is slow (an editable install runs its
+    # rebuild check each time), so neither outcome may be looked up twice.
+    from mvt._kernels import _compiled, load
+
+    load("_hough")
+    misses = _compiled.cache_info().misses
+    for _ in range(3):
+        load("_hough")
+    assert _compiled.cache_info().misses == misses

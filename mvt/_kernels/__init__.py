@@ -22,6 +22,7 @@ validated and normalised its arguments (dtype, contiguity, shape, index ranges).
 
 from __future__ import annotations
 
+import functools
 import importlib
 import importlib.machinery
 import os
@@ -39,7 +40,8 @@ def _flag(name: str) -> bool:
     return os.environ.get(name, "").strip().lower() not in ("", "0", "false", "no")
 
 
-def _compiled(name: str) -> ModuleType | None:
+@functools.cache  # a failed import is not cached by Python, and is slow: an editable install
+def _compiled(name: str) -> ModuleType | None:  # runs its rebuild check on every attempt
     try:
         module = importlib.import_module(f"{__name__}.{name}")
     except ImportError:
