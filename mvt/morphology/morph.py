@@ -27,9 +27,9 @@ from ._window import SE, check_edge, check_no_nan, out_shape, pad, pad_maps, par
 
 __all__ = ["iclose", "imorph", "iopen"]
 
-# Working dtypes of the kernel, and how every other dtype maps onto one of them exactly.
-# Windows up to this size in each direction are reduced directly (mvt/_kernels/_morph.py SHORT)
+# Rectangles up to this size each way are reduced directly (SHORT in mvt/_kernels/_morph.py).
 _SHORT = 8
+# Working dtypes of the kernel, and how every other dtype maps onto one of them exactly.
 _KERNEL_DTYPES = {np.dtype(t) for t in (np.uint8, np.uint16, np.int32, np.int64, np.float32,
                                           np.float64)}
 
