@@ -121,20 +121,21 @@ def test_imorph_matches_brute_force(backend, name, edge):
                                   brute(im, se, np.ptp, edge).astype(np.uint16))
 
 
+@pytest.mark.parametrize("dtype", [np.uint8, np.float64])
 @pytest.mark.parametrize("edge", EDGES)
 @pytest.mark.parametrize("name", ["ones3", "row5", "col4", "even4x2", "one", "big9"])
-def test_imorph_uint8_rectangles_match_brute_force(backend, name, edge):
-    # uint8 rectangles up to 8x8 take the one-pass kernel (rect_minmax), larger ones van Herk;
-    # a 3x11 image makes the padding wider than the image for some elements.
+def test_imorph_rectangles_match_brute_force(backend, name, edge, dtype):
+    # uint8 and float64 rectangles up to 8x8 take the one-pass kernel (rect_minmax), larger ones
+    # van Herk; a 3x11 image makes the padding wider than the image for some elements.
     se = SES[name]
     for shape in ((7, 9), (3, 11)):
         if not usable(se, edge, shape):
             continue
-        im = image(np.uint8, shape)
+        im = image(dtype, shape)
         for op, f in (("min", np.min), ("max", np.max)):
             got = _imorph(im, se, op, edge, backend)
-            assert got.dtype == np.uint8
-            np.testing.assert_array_equal(got, brute(im, se, f, edge, np.uint8))
+            assert got.dtype == dtype
+            np.testing.assert_array_equal(got, brute(im, se, f, edge, dtype))
 
 
 @pytest.mark.parametrize("dtype", [np.bool_, np.uint8, np.int8, np.uint16, np.int16, np.int32,

@@ -38,6 +38,7 @@ a C-contiguous array that the wrapper has padded so that every index used here i
 #pythran export sum_rows(float64[:,:], int, float64[:,:])
 #pythran export sum_cols(float64[:,:], int, float64[:,:])
 #pythran export rect_minmax(uint8[:,:],int64[:],int64[:],int64[:],uint8[:],int,int,bool,uint8[:,:])
+#pythran export rect_minmax(float[:,:],int64[:],int64[:],int64[:],float[:],int,int,bool,float[:,:])
 #pythran export sum_runs(float64[:,:], int64[:,:], int64[:], float64[:,:])
 #pythran export moments_exact(float64[:,:],uint8[:,:],int64[:,:],int64[:],int64[:],float64[:,:])
 import numpy as np
@@ -124,8 +125,9 @@ def min_cols(a, n, out):
 
 def rect_minmax(a, rowmap, left, right, fill, n, m, ismax, out):
     """out[y, x] = min (max if ``ismax``) over the n x m window at (y, x) of the padded image,
-    in one pass and without the padded copy: for small windows (n, m <= SHORT), uint8 only
-    (its loops take the C++ compiler minutes per dtype; other dtypes use min_rows/min_cols).
+    in one pass and without the padded copy: for small windows (n, m <= SHORT), uint8 and
+    float64 only (its loops take the C++ compiler minutes per dtype; other dtypes use
+    min_rows/min_cols).
 
     Padded row ``r`` is image row ``rowmap[r]``, or ``fill[0]`` throughout where that is -1;
     its first ``len(left)`` samples are the image columns ``left`` and its last ``len(right)``

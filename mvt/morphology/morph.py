@@ -27,8 +27,10 @@ from ._window import SE, check_edge, check_no_nan, out_shape, pad, pad_maps, par
 
 __all__ = ["iclose", "imorph", "iopen"]
 
-# Rectangles up to this size each way are reduced directly (SHORT in mvt/_kernels/_morph.py).
+# Rectangles up to this size each way are reduced directly (SHORT in mvt/_kernels/_morph.py),
+# in one pass for these working dtypes (bool is viewed as uint8).
 _SHORT = 8
+_RECT_DTYPES = (np.dtype(np.uint8), np.dtype(np.float64))
 # Working dtypes of the kernel, and how every other dtype maps onto one of them exactly.
 _KERNEL_DTYPES = {np.dtype(t) for t in (np.uint8, np.uint16, np.int32, np.int64, np.float32,
                                           np.float64)}
@@ -84,9 +86,8 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
     k = load("_morph", backend)
     hout, wout = out_shape(work.shape, se, edge, func)
     n, m = se.shape
-    if se.is_rectangle and n <= _SHORT and m <= _SHORT and work.dtype == np.uint8:
-        # small rectangles (uint8 and bool): one pass with a ring of rows, no padded copy and
-        # no reversal
+    if se.is_rectangle and n <= _SHORT and m <= _SHORT and work.dtype in _RECT_DTYPES:
+        # small rectangles: one pass with a ring of rows, no padded copy and no reversal
         out = np.empty((hout, wout), work.dtype)
         fill = np.array([_bottom(work.dtype) if maximum else _top(work.dtype)], work.dtype)
         k.rect_minmax(work, *pad_maps(work.shape, se, edge), fill, n, m, maximum, out)
