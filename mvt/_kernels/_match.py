@@ -19,9 +19,30 @@ def zncc_search(t, tss, region, ny, nx):
     """
     th = t.shape[0]
     tw = t.shape[1]
+    num = np.empty((ny, nx))
+    acc = np.zeros(nx)
+    for i in range(ny):
+        # the correlations of output row i, swept along the row (a contiguous inner loop)
+        acc[:] = 0.0
+        for u in range(th):
+            for v in range(tw):
+                tv = t[u, v]
+                for j in range(nx):
+                    acc[j] += tv * region[i + u, j + v]
+        num[i] = acc
+    return zncc_normalise(num, tss, region, th, tw)
+
+
+def zncc_normalise(num, tss, region, th, tw):
+    """ZNCC scores from the correlations ``num[i, j] = sum(t * region[i:i+th, j:j+tw])`` of a
+    zero-mean ``th x tw`` template with sum of squares ``tss`` (computed directly by
+    :func:`zncc_search`, or by FFT elsewhere): each divided by ``sqrt(tss * var)``, the window's
+    variance sum from running sums; -1 for windows with no variation."""
     n = th * tw
     rh = region.shape[0]
     rw = region.shape[1]
+    ny = num.shape[0]
+    nx = num.shape[1]
     # integral images with a zero first row and column: S[i, j] = sum(region[:i, :j])
     s1 = np.zeros((rh + 1, rw + 1))
     s2 = np.zeros((rh + 1, rw + 1))
@@ -35,54 +56,12 @@ def zncc_search(t, tss, region, ny, nx):
             s1[i + 1, j + 1] = s1[i, j + 1] + a
             s2[i + 1, j + 1] = s2[i, j + 1] + b
     out = np.empty((ny, nx))
-    acc = np.zeros(nx)
     for i in range(ny):
-        # the correlations of output row i, swept along the row (a contiguous inner loop)
-        acc[:] = 0.0
-        for u in range(th):
-            for v in range(tw):
-                tv = t[u, v]
-                for j in range(nx):
-                    acc[j] += tv * region[i + u, j + v]
         for j in range(nx):
             sq = s1[i + th, j + tw] - s1[i, j + tw] - s1[i + th, j] + s1[i, j]
             sqq = s2[i + th, j + tw] - s2[i, j + tw] - s2[i + th, j] + s2[i, j]
             var = sqq - sq * sq / n
             # rounding can leave a tiny non-zero variance in a constant window
-            if tss <= 0.0 or var <= 1e-12 * sqq:
-                out[i, j] = -1.0
-            else:
-                out[i, j] = acc[j] / np.sqrt(tss * var)
-    return out
-
-
-def zncc_normalise(num, tss, region, th, tw):
-    """ZNCC scores from the correlations ``num[i, j] = sum(t * region[i:i+th, j:j+tw])`` of a
-    zero-mean ``th x tw`` template with sum of squares ``tss`` (computed elsewhere, e.g. by FFT):
-    the same normalisation, and the same -1 for windows with no variation, as
-    :func:`zncc_search`."""
-    n = th * tw
-    rh = region.shape[0]
-    rw = region.shape[1]
-    ny = num.shape[0]
-    nx = num.shape[1]
-    s1 = np.zeros((rh + 1, rw + 1))
-    s2 = np.zeros((rh + 1, rw + 1))
-    for i in range(rh):
-        a = 0.0
-        b = 0.0
-        for j in range(rw):
-            v = region[i, j]
-            a += v
-            b += v * v
-            s1[i + 1, j + 1] = s1[i, j + 1] + a
-            s2[i + 1, j + 1] = s2[i, j + 1] + b
-    out = np.empty((ny, nx))
-    for i in range(ny):
-        for j in range(nx):
-            sq = s1[i + th, j + tw] - s1[i, j + tw] - s1[i + th, j] + s1[i, j]
-            sqq = s2[i + th, j + tw] - s2[i, j + tw] - s2[i + th, j] + s2[i, j]
-            var = sqq - sq * sq / n
             if tss <= 0.0 or var <= 1e-12 * sqq:
                 out[i, j] = -1.0
             else:

@@ -9,36 +9,12 @@ import time
 from pathlib import Path
 
 import pytest
-from _kernel import kernel, kernel_until
+from _kernel import OPEN_AND_RUN, kernel, kernel_until
 
 nbformat = pytest.importorskip("nbformat")
 pytest.importorskip("anywidget")
 
 NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
-
-OPEN_AND_RUN = """async (path) => {
-  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-  let app = null;
-  for (let i = 0; i < 1800 && !(app = window.jupyterapp); i++) await sleep(100);
-  await app.started; await app.restored;
-  let panel = null;
-  for (let i = 0; i < 1800 && !panel; i++) {
-    for (const w of app.shell.widgets("main")) if (w.context && w.context.path === path) panel = w;
-    if (!panel) await sleep(100);
-  }
-  if (!panel) throw new Error("no notebook panel for " + path);
-  await panel.context.ready;
-  await panel.sessionContext.ready;
-  let kernel = null;
-  for (let i = 0; i < 1800 && !(kernel = panel.sessionContext.session?.kernel); i++) {
-    await sleep(100);
-  }
-  await kernel.info;
-  app.shell.activateById(panel.id);
-  window.mvtPanel = panel;
-  await app.commands.execute("notebook:run-all-cells");
-}"""
-
 
 
 def run_notebook(page, lab, name, cells=None, source=None):

@@ -8,7 +8,7 @@ from __future__ import annotations
 import os
 
 import pytest
-from _kernel import kernel_until
+from _kernel import OPEN_AND_RUN, kernel_until
 
 nbformat = pytest.importorskip("nbformat")
 pytest.importorskip("anywidget")
@@ -20,30 +20,6 @@ SETUP = ("import numpy as np, mvt\n"
 SHOW = "w = mvt.idisp(im, width=512)\nw"
 CANVAS = ".mvt-idisp .mvt-canvas"
 READOUT = ".mvt-idisp .mvt-readout"
-
-OPEN_AND_RUN = """async (path) => {
-  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-  let app = null;
-  for (let i = 0; i < 1200 && !(app = window.jupyterapp); i++) await sleep(100);
-  if (!app) throw new Error("window.jupyterapp missing: is expose_app_in_browser set?");
-  await app.started; await app.restored;
-  let panel = null;
-  for (let i = 0; i < 1200 && !panel; i++) {
-    for (const w of app.shell.widgets("main")) if (w.context && w.context.path === path) panel = w;
-    if (!panel) await sleep(100);
-  }
-  if (!panel) throw new Error("no notebook panel for " + path);
-  await panel.context.ready;
-  await panel.sessionContext.ready;
-  let kernel = null;
-  for (let i = 0; i < 1200 && !(kernel = panel.sessionContext.session?.kernel); i++) {
-    await sleep(100);
-  }
-  await kernel.info;
-  window.mvtPanel = panel;
-  await app.commands.execute("notebook:run-all-cells");
-}"""
-
 
 
 def _need(module):
