@@ -19,7 +19,9 @@ from hypothesis.extra.numpy import arrays
 
 import mvt
 from mvt._data import data_path
+from mvt.morphology import _network as network
 from mvt.morphology import morph, rank, stats, window
+from mvt.morphology._window import parse_se
 from mvt.morphology.morph import _imorph, _open_close
 from mvt.morphology.rank import _irank
 from mvt.morphology.stats import _ivar
@@ -321,6 +323,81 @@ def test_irank_every_order_matches_sorting(backend, name, edge, dtype):
         got = _irank(im, order, se, 256, edge, backend)
         assert got.dtype == np.dtype(dtype)
         np.testing.assert_array_equal(got, expected)
+
+
+def run_network(prog, top, rows):
+    """Reference interpreter of a selection-network program (mvt._kernels._rank.select_net)."""
+    wp = rows.shape[1]
+    t = np.zeros((int(prog[:, 1:3].max(initial=0)) + rows.shape[0] + 1, wp), rows.dtype)
+    t[:rows.shape[0]] = rows
+    for code, d, s, shift, shrink in prog:
+        n = wp - shrink
+        if code == network.COPY:
+            t[d, :n] = t[s, shift:shift + n]
+            continue
+        lo, hi = np.minimum(t[d, :n], t[s, :n]), np.maximum(t[d, :n], t[s, :n])
+        if code in (network.CE, network.MIN):
+            t[d, :n] = lo
+        if code in (network.CE, network.MAX):
+            t[s, :n] = hi
+    return t[top]
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (1, 5), (5, 1), (2, 2), (3, 3), (2, 5), (4, 3),
+                                   (5, 5), (4, 4)])
+def test_network_gives_every_rank(shape):
+    n, m = shape
+    rng = np.random.default_rng(n * 10 + m)
+    for order in range(n * m):
+        prog, nrows, top = network.program(n, m, order)
+        assert prog[:, 1:3].max(initial=0) < nrows
+        for trial in range(40):
+            # few distinct values (ties) half of the time
+            rows = rng.integers(0, 3 if trial % 2 else 256, (n, 30 + m - 1)).astype(np.uint8)
+            got = run_network(prog, top, rows)[:30]
+            windows5 = np.lib.stride_tricks.sliding_window_view(rows, (n, m))[0]
+            expected = np.sort(windows5.reshape(30, -1), axis=1)[:, order]
+            np.testing.assert_array_equal(got, expected, err_msg=f"{shape} order {order}")
+
+
+def test_network_is_pruned_and_shares_work():
+    # the 5x5 median: 9 compare-exchanges sort each column, 20 copies shift columns into line
+    prog, nrows, _ = network.program(5, 5, 12)
+    codes = np.bincount(prog[:, 0], minlength=4)
+    assert codes[network.COPY] == 20
+    assert 2 * codes[network.CE] + codes[network.MIN] + codes[network.MAX] < 140
+    # a full odd-even merge sort of 25 values, unpruned, is 5 columns of 9 + far more merges
+    assert len(prog) < len(network._comparators(32, 1))
+
+
+@pytest.mark.parametrize("edge", ["border", "trim", "wrap"])
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.int16, np.int32, np.float32,
+                                   np.float64, np.bool_])
+def test_irank_network_every_order_5x5(backend, edge, dtype):
+    im = image(dtype, (8, 11), seed=3)
+    se = np.ones((5, 5))
+    assert rank.uses_network(parse_se(se, "irank"), edge)
+    for order in range(1, 26):
+        expected = brute(im, se, lambda v, k=order: np.sort(v)[k - 1], edge, dtype)
+        np.testing.assert_array_equal(_irank(im, order, se, 256, edge, backend), expected)
+
+
+def test_irank_network_and_histogram_agree_on_an_image(backend):
+    # the 5x5 median of a real image both ways: edge 'none' takes the histogram, 'border' the
+    # network, and away from the border the two edge modes agree
+    im = mvt.loadpgm(data_path("camera.pgm"))[100:160, 200:280]
+    se = np.ones((5, 5))
+    assert not rank.uses_network(parse_se(se, "irank"), "none")
+    net = _irank(im, 13, se, 256, "border", backend)
+    hist = _irank(im, 13, se, 256, "none", backend)
+    np.testing.assert_array_equal(net[2:-2, 2:-2], hist[2:-2, 2:-2])
+    np.testing.assert_array_equal(net, brute(im, se, np.median, "border", np.uint8))
+
+
+def test_irank_int64_beyond_float64(backend):
+    im = (np.int64(2) ** 62 + np.arange(30).reshape(5, 6)[::-1]).astype(np.int64)
+    np.testing.assert_array_equal(_irank(im, 5, np.ones((3, 3)), 256, "border", backend),
+                                  brute(im, np.ones((3, 3)), lambda v: np.sort(v)[4], "border"))
 
 
 def test_irank_float_is_exact_not_a_bin_edge(backend):

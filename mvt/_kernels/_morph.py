@@ -15,6 +15,8 @@ Only the minimum is implemented: the wrapper gets a maximum as ``~min(~a)`` (int
 Every function writes into ``out`` (allocated and initialised by the wrapper) and reads ``a``,
 a C-contiguous array that the wrapper has padded so that every index used here is in range:
 ``a`` has shape ``(out.shape[0] + n - 1, out.shape[1] + m - 1)`` for an ``(n, m)`` window.
+``rect_minmax`` and ``min_runs`` instead read the image itself and make each padded row as they
+need it, from the maps of ``mvt.morphology._window.pad_maps``: no padded copy of the image.
 """
 
 #pythran export min_rows(uint8[:,:], int, uint8[:,:])
@@ -29,12 +31,12 @@ a C-contiguous array that the wrapper has padded so that every index used here i
 #pythran export min_cols(int64[:,:], int, int64[:,:])
 #pythran export min_cols(float32[:,:], int, float32[:,:])
 #pythran export min_cols(float64[:,:], int, float64[:,:])
-#pythran export min_runs(uint8[:,:], int64[:,:], int64[:], uint8[:,:])
-#pythran export min_runs(uint16[:,:], int64[:,:], int64[:], uint16[:,:])
-#pythran export min_runs(int32[:,:], int64[:,:], int64[:], int32[:,:])
-#pythran export min_runs(int64[:,:], int64[:,:], int64[:], int64[:,:])
-#pythran export min_runs(float32[:,:], int64[:,:], int64[:], float32[:,:])
-#pythran export min_runs(float64[:,:], int64[:,:], int64[:], float64[:,:])
+#pythran export min_runs(uint8[:,:],int64[:],int64[:],int64[:],uint8[:],bool,int64[:,:],int64[:],uint8[:,:])  # noqa: E501
+#pythran export min_runs(uint16[:,:],int64[:],int64[:],int64[:],uint16[:],bool,int64[:,:],int64[:],uint16[:,:])  # noqa: E501
+#pythran export min_runs(int32[:,:],int64[:],int64[:],int64[:],int32[:],bool,int64[:,:],int64[:],int32[:,:])  # noqa: E501
+#pythran export min_runs(int64[:,:],int64[:],int64[:],int64[:],int64[:],bool,int64[:,:],int64[:],int64[:,:])  # noqa: E501
+#pythran export min_runs(float32[:,:],int64[:],int64[:],int64[:],float32[:],bool,int64[:,:],int64[:],float32[:,:])  # noqa: E501
+#pythran export min_runs(float[:,:],int64[:],int64[:],int64[:],float[:],bool,int64[:,:],int64[:],float[:,:])  # noqa: E501
 #pythran export sum_rows(float64[:,:], int, float64[:,:])
 #pythran export sum_cols(float64[:,:], int, float64[:,:])
 #pythran export rect_minmax(uint8[:,:],int64[:],int64[:],int64[:],uint8[:],int,int,bool,uint8[:,:])
@@ -46,17 +48,17 @@ import numpy as np
 SHORT = 8
 
 
-def _row_min(a, r, L, g, h, o):
-    """o[x] = min(a[r, x:x+L]) for x < a.shape[1] - L + 1 (g, h: scratch rows)."""
+def _row_min(a, r, L, g, h, o, t):
+    """o[t, x] = min(a[r, x:x+L]) for x < a.shape[1] - L + 1 (g, h: scratch rows)."""
     wa = a.shape[1]
     w = wa - L + 1
     if L <= SHORT:
         for x in range(w):
-            o[x] = a[r, x]
+            o[t, x] = a[r, x]
         for k in range(1, L):
             for x in range(w):
                 v = a[r, x + k]
-                o[x] = v if v < o[x] else o[x]
+                o[t, x] = v if v < o[t, x] else o[t, x]
         return
     for b0 in range(0, wa, L):
         b1 = min(b0 + L, wa)
@@ -71,7 +73,7 @@ def _row_min(a, r, L, g, h, o):
     for x in range(w):
         u = h[x]
         v = g[x + L - 1]
-        o[x] = v if v < u else u
+        o[t, x] = v if v < u else u
 
 
 def min_rows(a, L, out):
@@ -79,12 +81,8 @@ def min_rows(a, L, out):
     wa = a.shape[1]
     g = np.empty(wa, a.dtype)
     h = np.empty(wa, a.dtype)
-    o = np.empty(wa, a.dtype)
-    w = out.shape[1]
     for r in range(out.shape[0]):
-        _row_min(a, r, L, g, h, o)
-        for x in range(w):
-            out[r, x] = o[x]
+        _row_min(a, r, L, g, h, out, r)
 
 
 def min_cols(a, n, out):
@@ -181,30 +179,55 @@ def rect_minmax(a, rowmap, left, right, fill, n, m, ismax, out):
                         out[y, x] = v if v < out[y, x] else out[y, x]
 
 
-def min_runs(a, runs, lengths, out):
-    """out[y, x] = min over runs (i, j0, q) of min(a[y+i, x+j0 : x+j0+lengths[q]]).
+def min_runs(a, rowmap, left, right, fill, rev, runs, lengths, out):
+    """out[y, x] = min over runs (i, j0, q) of min(p[y+i, x+j0 : x+j0+lengths[q]]), where p is
+    the padded image, not made: it is described by ``rowmap``, ``left``, ``right`` and
+    ``fill[0]`` as in :func:`rect_minmax`. With ``rev``, p holds ``fill[1] - a`` (an exact
+    order-reversing map: ``-0.0 - a`` for floats, ``max - a`` or ``-1 - a`` for integers; the
+    fill is reversed too), so that the wrapper gets a maximum without reversing a copy of the
+    image.
 
     ``out`` must hold the identity (the dtype's largest value) on entry. Each padded row is
-    reduced once per distinct run length; each run then costs one comparison per pixel.
+    built once, reduced once per distinct run length, and each run then costs one comparison
+    per pixel.
     """
-    ha, wa = a.shape
+    w = a.shape[1]
     hout, wout = out.shape
+    nl = left.shape[0]
+    nr = right.shape[0]
+    wp = nl + w + nr
     nq = lengths.shape[0]
-    nr = runs.shape[0]
-    g = np.empty(wa, a.dtype)
-    h = np.empty(wa, a.dtype)
-    buf = np.empty((nq, wa), a.dtype)
-    o = np.empty(wa, a.dtype)
-    for r in range(ha):
+    nrun = runs.shape[0]
+    f = fill[0]
+    c = fill[1]
+    p = np.empty((1, wp), a.dtype)
+    g = np.empty(wp, a.dtype)
+    h = np.empty(wp, a.dtype)
+    red = np.empty((nq, wp), a.dtype)
+    for r in range(rowmap.shape[0]):
+        src = rowmap[r]
+        if src < 0:
+            p[0, :] = f
+        else:
+            for j in range(nl):
+                p[0, j] = f if left[j] < 0 else a[src, left[j]]
+            for x in range(w):
+                p[0, nl + x] = a[src, x]
+            for j in range(nr):
+                p[0, nl + w + j] = f if right[j] < 0 else a[src, right[j]]
+        if rev:
+            for x in range(wp):
+                p[0, x] = c - p[0, x]
         for q in range(nq):
-            _row_min(a, r, lengths[q], g, h, o)
-            buf[q, :] = o
-        for k in range(nr):
+            _row_min(p, 0, lengths[q], g, h, red, q)
+        for k in range(nrun):
             y = r - runs[k, 0]
             if 0 <= y < hout:
-                j0 = runs[k, 1]
-                bq = buf[runs[k, 2]]
-                out[y] = np.minimum(out[y], bq[j0:j0 + wout])
+                j0 = max(runs[k, 1], 0)  # known non-negative: the loop vectorises
+                q = runs[k, 2]
+                for x in range(wout):
+                    v = red[q, x + j0]
+                    out[y, x] = v if v < out[y, x] else out[y, x]
 
 
 def _row_sum(a, r, L, g, h, o):

@@ -16,11 +16,18 @@ maximum and the median the median.
 The wrapper guarantees: ``a`` C-contiguous with shape ``(out.shape[0] + n - 1,
 out.shape[1] + m - 1)``; every run (i, j0, L) inside the window; every sample not equal to
 ``sentinel`` in ``0 .. nbins - 1``; ``1 <= order <= total``.
+
+Small full rectangles (irank's 3x3 and 5x5 medians) take ``select_net`` instead: a selection
+network, held as data (``mvt.morphology._network`` builds it), run on whole rows so that every
+compare-exchange is one vectorised pass over a row. See that function.
 """
 
 #pythran export rank_runs(uint8[:,:], int64[:,:], int, int, int, int, int, uint8[:,:])
 #pythran export rank_runs(uint16[:,:], int64[:,:], int, int, int, int, int, uint16[:,:])
 #pythran export rank_runs(int32[:,:], int64[:,:], int, int, int, int, int, int32[:,:])
+#pythran export select_net(uint8[:,:],int64[:],int64[:],int64[:],int64[:,:],int,int,uint8[:,:])
+#pythran export select_net(uint16[:,:],int64[:],int64[:],int64[:],int64[:,:],int,int,uint16[:,:])
+#pythran export select_net(int32[:,:],int64[:],int64[:],int64[:],int64[:,:],int,int,int32[:,:])
 import numpy as np
 
 
@@ -99,3 +106,61 @@ def rank_runs(a, runs, nbins, shift, order, total, sentinel, out):
                     hist[p] -= 1
                     coarse[p >> shift] -= 1
     return empty
+
+
+def select_net(a, rowmap, left, right, prog, nrows, top, out):
+    """out[y, :] = row ``top`` of ``t`` after running ``prog`` on the padded rows y .. y+n-1.
+
+    The padded image is not made: padded row ``r`` is image row ``rowmap[r]``, its first
+    ``len(left)`` samples are the image columns ``left`` and its last ``len(right)`` the
+    columns ``right`` (as ``mvt.morphology._window.pad_maps`` says; no fill value, so not for
+    edge 'none'). For each output row the n padded rows are copied into rows 0 .. n-1 of the
+    work array ``t`` (``nrows`` rows) and every instruction ``(code, d, s, shift, shrink)`` of
+    ``prog`` is applied to the first ``wp - shrink`` samples of its rows, ``wp`` being the
+    padded width: code 0 compare-exchange (``t[d] = min``, ``t[s] = max``), 1 only the
+    minimum into ``t[d]``, 2 only the maximum into ``t[s]``, 3 copy ``t[d, x] = t[s, x +
+    shift]``. Only ``min``/``max`` of two samples: exact for every dtype.
+    """
+    w = a.shape[1]
+    hout, wout = out.shape
+    n = rowmap.shape[0] - hout + 1
+    nl = left.shape[0]
+    nr = right.shape[0]
+    wp = nl + w + nr
+    t = np.empty((nrows, wp), a.dtype)
+    for y in range(hout):
+        for r in range(n):
+            src = rowmap[y + r]
+            for j in range(nl):
+                t[r, j] = a[src, left[j]]
+            for x in range(w):
+                t[r, nl + x] = a[src, x]
+            for j in range(nr):
+                t[r, nl + w + j] = a[src, right[j]]
+        for k in range(prog.shape[0]):
+            code = prog[k, 0]
+            d = prog[k, 1]
+            s = prog[k, 2]
+            length = wp - prog[k, 4]
+            if code == 0:
+                for x in range(length):
+                    u = t[d, x]
+                    v = t[s, x]
+                    t[d, x] = u if u < v else v
+                    t[s, x] = v if u < v else u
+            elif code == 1:
+                for x in range(length):
+                    u = t[d, x]
+                    v = t[s, x]
+                    t[d, x] = u if u < v else v
+            elif code == 2:
+                for x in range(length):
+                    u = t[d, x]
+                    v = t[s, x]
+                    t[s, x] = v if u < v else u
+            else:
+                sh = max(prog[k, 3], 0)  # non-negative, so the copy vectorises
+                for x in range(length):
+                    t[d, x] = t[s, x + sh]
+        for x in range(wout):
+            out[y, x] = t[top, x]

@@ -24,7 +24,7 @@ kernels = [
 # NAME_avx2; load() imports that build only where _cpu.avx2() says the processor runs it, so a
 # wheel still runs on every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so both
 # builds (and the plain Python) round alike.
-simd_kernels = ['_sepconv', '_morph', '_harris', '_match']
+simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank']
 avx2_args = []
 if use_pythran and host_machine.cpu_family() == 'x86_64'
   cxx = meson.get_compiler('cpp')

@@ -1,2 +1,3 @@
-py.install_sources(['__init__.py', '_window.py', 'morph.py', 'rank.py', 'stats.py', 'window.py'],
+py.install_sources(['__init__.py', '_network.py', '_window.py', 'morph.py', 'rank.py', 'stats.py',
+                    'window.py'],
                    subdir: 'mvt/morphology')

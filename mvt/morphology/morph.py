@@ -68,6 +68,13 @@ def _reverse_inplace(work: np.ndarray) -> None:
         np.invert(work, out=work)
 
 
+def _reversal(dt: np.dtype) -> Any:
+    """``c`` such that ``c - a`` is :func:`_reverse_inplace`'s map, in the dtype's arithmetic."""
+    if dt.kind == "f":
+        return -0.0  # -0.0 - a is -a, signed zeros included
+    return np.iinfo(dt).max if dt.kind == "u" else -1  # ~a
+
+
 def _top(dt: np.dtype) -> Any:
     return np.inf if dt.kind == "f" else np.iinfo(dt).max
 
@@ -92,14 +99,14 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
         fill = np.array([_bottom(work.dtype) if maximum else _top(work.dtype)], work.dtype)
         k.rect_minmax(work, *pad_maps(work.shape, se, edge), fill, n, m, maximum, out)
         return out
-    if maximum:
-        p = pad(work, se, edge, _bottom(work.dtype))
-        if p is work:
-            p = work.copy()
-        _reverse_inplace(p)
-    else:
-        p = pad(work, se, edge, _top(work.dtype))
     if se.is_rectangle:
+        if maximum:
+            p = pad(work, se, edge, _bottom(work.dtype))
+            if p is work:
+                p = work.copy()
+            _reverse_inplace(p)
+        else:
+            p = pad(work, se, edge, _top(work.dtype))
         if m > 1:
             rows = np.empty((p.shape[0], wout), work.dtype)
             k.min_rows(p, m, rows)
@@ -113,8 +120,12 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
         if out is work:  # a 1x1 element with 'trim'
             out = out.copy()
     else:
+        # the kernel reverses each padded row as it makes it: no reversed copy of the image
+        fill = _bottom(work.dtype) if maximum else _top(work.dtype)
+        fills = np.array([fill, _reversal(work.dtype)], work.dtype)
         out = np.full((hout, wout), _top(work.dtype), work.dtype)
-        k.min_runs(p, se.qruns, se.lengths, out)
+        k.min_runs(np.ascontiguousarray(work), *pad_maps(work.shape, se, edge), fills, maximum,
+                   se.qruns, se.lengths, out)
         if edge == "none" and not se.origin_on:
             # A window may then miss the image entirely: refuse rather than invent a value.
             check_not_empty(work.shape, se, func)

@@ -7,6 +7,10 @@ images are histogrammed by value; any other image (signed integers, floats) is f
 the indices of its sorted distinct values (``numpy.unique``), ranked exactly the same way, and
 mapped back, so every result is one of the input pixel values.
 
+Full rectangles up to 5 x 5 (the usual 3x3 and 5x5 medians), with any edge mode but 'none',
+take a selection network instead (``mvt.morphology._network``): no branch on the data, every
+compare-exchange a vectorised pass over an image row.
+
 References
 ----------
 Machine Vision Toolbox Release 2 manual: irank.
@@ -21,9 +25,20 @@ from typing import Any
 import numpy as np
 
 from .._util import check_image, check_int, log
-from ._window import SE, check_edge, check_no_nan, out_shape, pad, parse_se, per_plane
+from ._network import program
+from ._window import SE, check_edge, check_no_nan, out_shape, pad, pad_maps, parse_se, per_plane
 
 __all__ = ["irank"]
+
+# The largest rectangle given to the selection network: the 5x5 median takes ~10x less time
+# than the sliding histogram, but networks grow as (n m) log^2(n m), the histogram only as n.
+_NETWORK_MAX = 5
+
+
+def uses_network(se: SE, edge: str) -> bool:
+    """Whether irank takes the selection network for this window and edge mode."""
+    n, m = se.shape
+    return se.is_rectangle and n <= _NETWORK_MAX and m <= _NETWORK_MAX and edge != "none"
 
 
 def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str | None,
@@ -42,6 +57,27 @@ def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str |
     else:
         values, inverse = np.unique(plane, return_inverse=True)
         work, nbins = inverse.reshape(plane.shape).astype(np.int32), max(int(values.size), 1)
+    if uses_network(se, edge):
+        # min/max only: exact for every dtype (floats are ranked as the indices, which is
+        # faster than ranking doubles: four times the bytes per pass)
+        prog, nrows, top = program(*se.shape, order - 1)
+        out = np.empty((hout, wout), work.dtype)
+        k.select_net(np.ascontiguousarray(work), *pad_maps(work.shape, se, edge), prog, nrows,
+                     top, out)
+    else:
+        out = _histogram_rank(k, work, se, order, edge, nbins, hout, wout)
+        if out is None:
+            from .morph import check_not_empty
+
+            check_not_empty(plane.shape, se, func)
+    if values is not None:
+        return values[out]
+    return out.astype(np.uint8).view(np.bool_) if dt.kind == "b" else out.astype(dt, copy=False)
+
+
+def _histogram_rank(k: Any, work: np.ndarray, se: SE, order: int, edge: str, nbins: int,
+                    hout: int, wout: int) -> np.ndarray | None:
+    """The sliding-histogram rank filter; None if some window holds no image pixel."""
     sentinel = -1
     if edge == "none" and work.dtype != np.int32:
         work = work.astype(np.int32)  # room for the sentinel that marks outside samples
@@ -49,13 +85,7 @@ def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str |
     shift = max(4, (int(nbins - 1).bit_length() + 1) // 2)
     out = np.empty((hout, wout), p.dtype)
     empty = k.rank_runs(p, se.runs, nbins, shift, order, se.total, sentinel, out)
-    if empty:
-        from .morph import check_not_empty
-
-        check_not_empty(plane.shape, se, func)
-    if values is not None:
-        return values[out]
-    return out.astype(np.uint8).view(np.bool_) if dt.kind == "b" else out.astype(dt, copy=False)
+    return None if empty else out
 
 
 def _irank(im: Any, order: Any, se: Any, nbins: Any = 256, edge: Any = "border",
