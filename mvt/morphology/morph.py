@@ -60,19 +60,17 @@ def _from_work(work: np.ndarray, dt: np.dtype) -> np.ndarray:
     return work.astype(dt)
 
 
-def _reverse_inplace(work: np.ndarray) -> None:
-    """An exact order-reversing map of a working array (its own inverse), in place."""
-    if work.dtype.kind == "f":
-        np.negative(work, out=work)
-    else:
-        np.invert(work, out=work)
-
-
 def _reversal(dt: np.dtype) -> Any:
-    """``c`` such that ``c - a`` is :func:`_reverse_inplace`'s map, in the dtype's arithmetic."""
+    """``c`` such that ``c - a`` is an exact order-reversing map of ``dt`` (its own inverse):
+    ``-a`` for floats (-0.0 - a keeps signed zeros), ``~a`` for integers."""
     if dt.kind == "f":
-        return -0.0  # -0.0 - a is -a, signed zeros included
-    return np.iinfo(dt).max if dt.kind == "u" else -1  # ~a
+        return -0.0
+    return np.iinfo(dt).max if dt.kind == "u" else -1
+
+
+def _reverse_inplace(work: np.ndarray) -> None:
+    """:func:`_reversal`'s map on a working array, in place."""
+    np.subtract(work.dtype.type(_reversal(work.dtype)), work, out=work)
 
 
 def _top(dt: np.dtype) -> Any:
