@@ -37,7 +37,7 @@ SES = {
     "asym": np.array([[1, 0, 2], [0, -1, 1]]),  # -1 is off, as in Release 2
     "annulus": ANNULUS,
     "one": np.ones((1, 1)),
-    "big9": np.ones((9, 9)),  # longer than the kernels' short-run limit: van Herk path
+    "big9": np.ones((9, 9)),  # morph._TALL rows: van Herk down the columns
     "circle5": mvt.kcircle(5),
 }
 EDGES = ["border", "none", "trim", "wrap"]
@@ -127,8 +127,8 @@ def test_imorph_matches_brute_force(backend, name, edge):
 @pytest.mark.parametrize("edge", EDGES)
 @pytest.mark.parametrize("name", ["ones3", "row5", "col4", "even4x2", "one", "big9"])
 def test_imorph_rectangles_match_brute_force(backend, name, edge, dtype):
-    # uint8 and float64 rectangles up to 8x8 take the one-pass kernel (rect_minmax), larger ones
-    # van Herk; a 3x11 image makes the padding wider than the image for some elements.
+    # Rectangles up to 8 rows are gathered row by row, taller ones go down the columns by van
+    # Herk; a 3x11 image makes the padding wider than the image for some elements.
     se = SES[name]
     for shape in ((7, 9), (3, 11)):
         if not usable(se, edge, shape):
@@ -169,6 +169,54 @@ def test_imorph_colour_planes_are_independent(backend):
     for p in range(3):
         np.testing.assert_array_equal(got[..., p], _imorph(rgb[..., p], np.ones((3, 3)), "max",
                                                            "wrap", backend))
+
+
+@pytest.mark.parametrize("lengths", [[1], [2], [3], [4], [5], [8], [9], [10], [26], [27], [28],
+                                     [80], [81], [3, 5, 7], [1, 2, 3, 9, 10], list(range(1, 31))])
+def test_row_plan_makes_the_minimum_over_every_length(lengths):
+    # The plan run here with NumPy, on a row long enough for every length, against np.min.
+    plan, rows = morph._row_plan(lengths)
+    row = np.random.default_rng(1).permutation(200).astype(np.float64)
+    work = np.full((len(rows), row.size), np.nan)
+    work[0] = row
+    for d, s, s1, s2, shrink in plan:
+        n = row.size - shrink
+        assert 0 <= s1 <= s2 and s2 + n <= row.size
+        work[d, :n] = np.minimum(np.minimum(work[s, :n], work[s, s1:s1 + n]), work[s, s2:s2 + n])
+    for L in lengths:
+        n = row.size - L + 1
+        expected = [row[x:x + L].min() for x in range(n)]
+        np.testing.assert_array_equal(work[rows[L], :n], expected)
+    # one step per power of three up to the longest length, and one for each other length
+    powers = {3**k for k in range(1, 6) if 3**k <= max(lengths)}
+    assert len(plan) == len(powers | set(lengths) - {1})
+
+
+@pytest.mark.parametrize("edge", EDGES)
+@pytest.mark.parametrize("name", ["circle2", "asym", "annulus", "ones3", "circle5"])
+def test_imorph_in_bands_of_rows_matches_brute_force(backend, name, edge, monkeypatch):
+    # A ring budget of one row cuts every element into bands, each band's minimum taken with
+    # those before; the maximum is reversed back once, after the last band.
+    monkeypatch.setattr(morph, "_RING_BYTES", 20 * 8 + 1)  # one row of 20 float64 samples
+    se = SES[name]
+    assert len(morph._bands(parse_se(se, "t"), 20, 8)) > 1
+    if not usable(se, edge):
+        pytest.skip("window can miss the image")
+    for dtype in (np.uint8, np.float64):
+        im = image(dtype)
+        for op, f in (("min", np.min), ("max", np.max)):
+            np.testing.assert_array_equal(_imorph(im, se, op, edge, backend),
+                                          brute(im, se, f, edge, dtype))
+
+
+def test_bands_skip_rows_that_are_all_off(monkeypatch):
+    se = parse_se(np.array([[1, 1], [0, 0], [0, 1]]), "t")
+    assert [(i0, i1) for i0, i1, _ in morph._bands(se, 10, 1)] == [(0, 3)]
+    monkeypatch.setattr(morph, "_RING_BYTES", 10)
+    assert [(i0, i1) for i0, i1, _ in morph._bands(se, 10, 1)] == [(0, 1), (2, 3)]
+    im = image(np.int16)
+    np.testing.assert_array_equal(_imorph(im, se.mask, "min", "border", None),
+                                  brute(im, se.mask, np.min, "border", np.int16))
 
 
 def test_imorph_origin_of_even_element():

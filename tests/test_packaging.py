@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import mvt
@@ -122,3 +123,47 @@ def test_kernel_lookups_are_cached():
     for _ in range(3):
         load("_hough")
     assert _compiled.cache_info().misses == misses
+
+
+def test_kernel_exports_are_c_order_only():
+    # Each 2-D (or larger) array argument without order(C) makes pythran compile the function
+    # again for a transposed array: the build time doubles per argument (see _kernels/README).
+    for path in sorted((ROOT / "mvt" / "_kernels").glob("_*.py")):
+        for line in path.read_text().splitlines():
+            if line.startswith("#pythran export"):
+                for arg in re.findall(r"\w+\[\s*:(?:\s*,\s*:)+\s*\]( order\(C\))?", line):
+                    assert arg, f"{path.name}: {line}"
+
+
+_RNG = np.random.default_rng(3)
+_GREY = _RNG.integers(0, 256, (30, 41)).astype(np.uint8)
+_FUNCS = {
+    "imono": lambda im: mvt.imono(np.stack([im, im // 2, im // 3], axis=2)),
+    "iblobs": lambda im: [b.area for b in mvt.iblobs(im > 128)],
+    "iharris": lambda im: mvt.iharris(im.astype(np.float64), nfeat=5).x,
+    "ismooth": lambda im: mvt.ismooth(im, 1.5),
+    "isobel": lambda im: mvt.isobel(im.astype(np.float64)),
+    "ilaplace": lambda im: mvt.ilaplace(im),
+    "icanny": lambda im: mvt.icanny(im.astype(np.float64)),
+    "ihough": lambda im: mvt.ihough(im.astype(np.float64)).h,
+    "imatch": lambda im: mvt.imatch(im.astype(np.float64), im.astype(np.float64), 20, 15, 3,
+                                    4)[1],
+    "imorph": lambda im: mvt.imorph(im, mvt.kcircle(2), "max"),
+    "irank": lambda im: mvt.irank(im, 5, np.ones((3, 3))),
+    "irank circle": lambda im: mvt.irank(im.astype(np.float64), 3, mvt.kcircle(1)),
+    "ivar": lambda im: mvt.ivar(im.astype(np.float64), mvt.kcircle(1), "kurt"),
+    "iwindow": lambda im: mvt.iwindow(im, np.ones((3, 3)), np.mean),
+    "ilabel": lambda im: mvt.ilabel(im // 64)[0],
+    "inormhist": lambda im: mvt.inormhist(im),
+}
+
+
+@pytest.mark.parametrize("name", sorted(_FUNCS))
+def test_compiled_kernels_take_images_in_any_memory_order(name):
+    # The kernels take C-contiguous arrays only: each wrapper must make one from a Fortran-order
+    # image or a transposed view, with the same result.
+    f = _FUNCS[name]
+    expected = f(np.ascontiguousarray(_GREY))
+    for im in (np.asfortranarray(_GREY), np.ascontiguousarray(_GREY.T).T):
+        assert not im.flags.c_contiguous
+        np.testing.assert_array_equal(np.asarray(f(im)), np.asarray(expected))

@@ -9,7 +9,7 @@ stay 0.
 import numpy as np
 
 
-#pythran export nms(float64[:,:], float64[:,:], float64[:,:])
+#pythran export nms(float64[:,:] order(C), float64[:,:] order(C), float64[:,:] order(C))
 def nms(gx, gy, mag):
     """Keep ``mag`` where it is a maximum along the gradient direction, else 0.
 
@@ -44,7 +44,7 @@ def nms(gx, gy, mag):
     return out
 
 
-#pythran export hysteresis(float64[:,:], float64, float64)
+#pythran export hysteresis(float64[:,:] order(C), float64, float64)
 def hysteresis(e, th1, th0):
     """1 where a pixel is 8-connected to a seed (``e >= th1``) through pixels with ``e > th0``
     (seeds included), else 0 (uint8).

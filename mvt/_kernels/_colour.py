@@ -7,7 +7,7 @@ times slower than one pass over the pixels; this is that pass.
 import numpy as np
 
 
-#pythran export apply3x3(float64[:, :], float64[:, :])
+#pythran export apply3x3(float64[:, :] order(C), float64[:, :] order(C))
 def apply3x3(rows, m):
     """``out[i] = m @ rows[i]`` for an ``(N, 3)`` C-contiguous float64 ``rows`` and a ``(3, 3)``
     ``m``; the sum in each element is taken left to right, as ``m[j, 0] r + m[j, 1] g + ...``."""

@@ -10,11 +10,11 @@ Convolutions follow MATLAB ``conv2(a, k, 'same')``: true convolution, zeros outs
 ``out[i] = sum_j k[j] a[i + L//2 - j]`` for a kernel of length ``L``.
 """
 
-#pythran export conv_rows(float64[:, :], float64[:])
-#pythran export conv_cols(float64[:, :], float64[:])
-#pythran export strength(float64[:, :], float64[:, :], float64[:, :], float64, bool)
-#pythran export harris_separable(float[:, :, :], float[], float[], float[], float, bool)
-#pythran export local_maxima(float64[:, :], int64, float64)
+#pythran export conv_rows(float64[:, :] order(C), float64[:])
+#pythran export conv_cols(float64[:, :] order(C), float64[:])
+#pythran export strength(float64[:, :] order(C), float64[:, :] order(C), float64[:, :] order(C), float64, bool)  # noqa: E501
+#pythran export harris_separable(float[:, :, :] order(C), float[], float[], float[], float, bool)
+#pythran export local_maxima(float64[:, :] order(C), int64, float64)
 #pythran export select_separated(int64[:], int64[:], float64, int64, int64, int64, int64)
 import numpy as np
 

@@ -5,7 +5,7 @@ Hot because every edge point votes once per angle: a 2048x2048 edge image has of
 """
 
 #pythran export hough_vote(float[], float[], float[], float[], float[], float, float, int)
-#pythran export edge_points(float[:, :], float, int)
+#pythran export edge_points(float[:, :] order(C), float, int)
 import numpy as np
 
 

@@ -5,8 +5,8 @@ template-sized sum per offset; the window sums and sums of squares come from run
 (integral images) computed once for the whole region.
 """
 
-#pythran export zncc_search(float64[:, :], float64, float64[:, :], int64, int64)
-#pythran export zncc_normalise(float64[:, :], float64, float64[:, :], int64, int64)
+#pythran export zncc_search(float64[:, :] order(C), float64, float64[:, :] order(C), int64, int64)
+#pythran export zncc_normalise(float64[:, :] order(C), float64, float64[:, :] order(C), int64, int64)  # noqa: E501
 import numpy as np
 
 

@@ -7,8 +7,8 @@ the same shape). In the unweighted version each run of equal labels along a row 
 closed form.
 """
 
-#pythran export moments(int32[:,:], int)
-#pythran export moments_weighted(int32[:,:], int, float64[:,:])
+#pythran export moments(int32[:,:] order(C), int)
+#pythran export moments_weighted(int32[:,:] order(C), int, float64[:,:] order(C))
 import numpy as np
 
 

@@ -1,88 +1,144 @@
 """Kernel: windowed minimum and windowed sum over a structuring element (imorph, ivar, iwindow).
 
 Hot because a window of N pixels costs N operations per pixel when done naively. These loops do
-not: a window is decomposed into horizontal runs, and a run of length L (or a column of height n)
-is reduced with the van Herk/Gil-Werman scheme, a fixed 3 operations per pixel whatever L is:
-within blocks of L samples a forward running minimum ``g`` and a backward one ``h`` are formed, and
-the minimum over ``[x, x+L-1]`` is ``min(h[x], g[x+L-1])``. Short runs (L <= SHORT) are reduced
-directly instead (L-1 passes over contiguous rows, which the C++ compiler vectorises). The sums use
-the same block scheme, so every window sum adds at most 2L samples: the rounding error is bounded
-by the window, not by the image width as with running (cumulative) sums.
+not. ``min_runs`` decomposes the window into horizontal runs. Each padded row is reduced once per
+distinct run length, in few passes whatever the length: a pass sets a row to the minimum of three
+shifted copies of an earlier one, so lengths 3, 9, 27, ... each take one pass more and any other
+length one pass from the largest of those below it. The reduced rows of the last n padded rows
+are kept in a ring, and each output row is then gathered from its runs, three at a time.
+``min_cols`` is the van Herk/Gil-Werman running minimum down the columns (3 operations per pixel
+whatever the height: within blocks of n samples a forward running minimum ``g`` and a backward
+one ``h``, and the minimum over ``[y, y+n-1]`` is ``min(h[y], g[y+n-1])``), for tall rectangles.
+The sums use that block scheme along the rows too, so every window sum adds at most 2L samples:
+the rounding error is bounded by the window, not by the image width as with running sums.
 
-Only the minimum is implemented: the wrapper gets a maximum as ``~min(~a)`` (integers) or
-``-min(-a)`` (floats), both exact order-reversing maps.
+Only the minimum is implemented: a maximum is ``c - min(c - a)`` with an exact order-reversing
+map (``-0.0 - a`` for floats, ``max - a`` or ``-1 - a`` for integers), which ``min_runs``
+applies to each row it reads and writes.
 
-Every function writes into ``out`` (allocated and initialised by the wrapper) and reads ``a``,
-a C-contiguous array that the wrapper has padded so that every index used here is in range:
+Every loop indexes with values it can show are non-negative (``max(i, 0)`` where an index comes
+from an array or an argument): otherwise pythran wraps negative indices and the C++ compiler
+does not vectorise the loop. Every array argument is C-contiguous (``order(C)``): pythran
+would otherwise compile each function again for every combination of transposed arguments.
+
+``min_runs`` reads the image itself and makes each padded row as it needs it, from the maps of
+``mvt.morphology._window.pad_maps``: no padded copy of the image. The other functions read
+``a``, a C-contiguous array that the wrapper has padded so that every index used is in range:
 ``a`` has shape ``(out.shape[0] + n - 1, out.shape[1] + m - 1)`` for an ``(n, m)`` window.
-``rect_minmax`` and ``min_runs`` instead read the image itself and make each padded row as they
-need it, from the maps of ``mvt.morphology._window.pad_maps``: no padded copy of the image.
 """
 
-#pythran export min_rows(uint8[:,:], int, uint8[:,:])
-#pythran export min_rows(uint16[:,:], int, uint16[:,:])
-#pythran export min_rows(int32[:,:], int, int32[:,:])
-#pythran export min_rows(int64[:,:], int, int64[:,:])
-#pythran export min_rows(float32[:,:], int, float32[:,:])
-#pythran export min_rows(float64[:,:], int, float64[:,:])
-#pythran export min_cols(uint8[:,:], int, uint8[:,:])
-#pythran export min_cols(uint16[:,:], int, uint16[:,:])
-#pythran export min_cols(int32[:,:], int, int32[:,:])
-#pythran export min_cols(int64[:,:], int, int64[:,:])
-#pythran export min_cols(float32[:,:], int, float32[:,:])
-#pythran export min_cols(float64[:,:], int, float64[:,:])
-#pythran export min_runs(uint8[:,:],int64[:],int64[:],int64[:],uint8[:],bool,int64[:,:],int64[:],uint8[:,:])  # noqa: E501
-#pythran export min_runs(uint16[:,:],int64[:],int64[:],int64[:],uint16[:],bool,int64[:,:],int64[:],uint16[:,:])  # noqa: E501
-#pythran export min_runs(int32[:,:],int64[:],int64[:],int64[:],int32[:],bool,int64[:,:],int64[:],int32[:,:])  # noqa: E501
-#pythran export min_runs(int64[:,:],int64[:],int64[:],int64[:],int64[:],bool,int64[:,:],int64[:],int64[:,:])  # noqa: E501
-#pythran export min_runs(float32[:,:],int64[:],int64[:],int64[:],float32[:],bool,int64[:,:],int64[:],float32[:,:])  # noqa: E501
-#pythran export min_runs(float[:,:],int64[:],int64[:],int64[:],float[:],bool,int64[:,:],int64[:],float[:,:])  # noqa: E501
-#pythran export sum_rows(float64[:,:], int, float64[:,:])
-#pythran export sum_cols(float64[:,:], int, float64[:,:])
-#pythran export rect_minmax(uint8[:,:],int64[:],int64[:],int64[:],uint8[:],int,int,bool,uint8[:,:])
-#pythran export rect_minmax(float[:,:],int64[:],int64[:],int64[:],float[:],int,int,bool,float[:,:])
-#pythran export sum_runs(float64[:,:], int64[:,:], int64[:], float64[:,:])
-#pythran export moments_exact(float64[:,:],uint8[:,:],int64[:,:],int64[:],int64[:],float64[:,:])
+#pythran export min_runs(uint8[:,:] order(C),int64[:],int64[:],int64[:],uint8[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,uint8[:,:] order(C))  # noqa: E501
+#pythran export min_runs(uint16[:,:] order(C),int64[:],int64[:],int64[:],uint16[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,uint16[:,:] order(C))  # noqa: E501
+#pythran export min_runs(int32[:,:] order(C),int64[:],int64[:],int64[:],int32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,int32[:,:] order(C))  # noqa: E501
+#pythran export min_runs(int64[:,:] order(C),int64[:],int64[:],int64[:],int64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,int64[:,:] order(C))  # noqa: E501
+#pythran export min_runs(float32[:,:] order(C),int64[:],int64[:],int64[:],float32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float32[:,:] order(C))  # noqa: E501
+#pythran export min_runs(float64[:,:] order(C),int64[:],int64[:],int64[:],float64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:,:] order(C))  # noqa: E501
+#pythran export min_cols(uint8[:,:] order(C), int, uint8[:,:] order(C))
+#pythran export min_cols(uint16[:,:] order(C), int, uint16[:,:] order(C))
+#pythran export min_cols(int32[:,:] order(C), int, int32[:,:] order(C))
+#pythran export min_cols(int64[:,:] order(C), int, int64[:,:] order(C))
+#pythran export min_cols(float32[:,:] order(C), int, float32[:,:] order(C))
+#pythran export min_cols(float64[:,:] order(C), int, float64[:,:] order(C))
+#pythran export sum_rows(float64[:,:] order(C), int, float64[:,:] order(C))
+#pythran export sum_cols(float64[:,:] order(C), int, float64[:,:] order(C))
+#pythran export sum_runs(float64[:,:] order(C), int64[:,:] order(C), int64[:], float64[:,:] order(C))  # noqa: E501
+#pythran export moments_exact(float64[:,:] order(C),uint8[:,:] order(C),int64[:,:] order(C),int64[:],int64[:],float64[:,:] order(C))  # noqa: E501
 import numpy as np
 
-SHORT = 8
+SHORT = 8  # sums and column minima over at most SHORT samples are taken directly
 
 
-def _row_min(a, r, L, g, h, o, t):
-    """o[t, x] = min(a[r, x:x+L]) for x < a.shape[1] - L + 1 (g, h: scratch rows)."""
-    wa = a.shape[1]
-    w = wa - L + 1
-    if L <= SHORT:
-        for x in range(w):
-            o[t, x] = a[r, x]
-        for k in range(1, L):
+def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh, out):
+    """out[y, x] = min over runs (i, j0, h) of min(p[y+i, x+j0 : x+j0+L_h]) (or that minimum
+    with ``out[y, x]`` itself, with ``acc``): a window given by its horizontal runs.
+
+    p is the padded image, not made: padded row ``r`` is image row ``rowmap[r]``, or
+    ``fill[0]`` throughout where that is -1; its first ``len(left)`` samples are the image
+    columns ``left`` and its last ``len(right)`` the columns ``right`` (``fill[0]`` where -1),
+    the image row in between. With ``rev_in``, p holds ``fill[1] - p`` instead (the fill
+    reversed too), and with ``rev_out`` each output row is so reversed once complete: a maximum
+    without a reversed copy of the image.
+
+    Each padded row is written to row 0 of its block of ``nh`` rows in the ring (padded row r
+    in block ``r % n``), then ``plan``'s steps ``(d, s, s1, s2, shrink)`` set row d of the block
+    to ``min(row s at x, x + s1, x + s2)`` for the first ``wp - shrink`` samples, ``wp`` being
+    the padded width: row h then holds the minima over the run length L_h. Runs are ``(i, j0,
+    h)``, every ``i`` below n, the window height ``n = len(rowmap) - len(out) + 1``.
+    """
+    w = a.shape[1]
+    hout, wout = out.shape
+    n = rowmap.shape[0] - hout + 1
+    nl = left.shape[0]
+    nr = right.shape[0]
+    wp = nl + w + nr
+    nrun = runs.shape[0]
+    f = fill[0]
+    c = fill[1]
+    red = np.empty((n * nh, wp), a.dtype)
+    for r in range(rowmap.shape[0]):
+        b = max((r % n) * nh, 0)
+        src = rowmap[r]
+        if src < 0:
+            for x in range(wp):
+                red[b, x] = f
+        else:
+            s = max(src, 0)
+            for j in range(nl):
+                red[b, j] = f if left[j] < 0 else a[s, max(left[j], 0)]
             for x in range(w):
-                v = a[r, x + k]
-                o[t, x] = v if v < o[t, x] else o[t, x]
-        return
-    for b0 in range(0, wa, L):
-        b1 = min(b0 + L, wa)
-        g[b0] = a[r, b0]
-        for x in range(b0 + 1, b1):
-            v = a[r, x]
-            g[x] = v if v < g[x - 1] else g[x - 1]
-        h[b1 - 1] = a[r, b1 - 1]
-        for x in range(b1 - 2, b0 - 1, -1):
-            v = a[r, x]
-            h[x] = v if v < h[x + 1] else h[x + 1]
-    for x in range(w):
-        u = h[x]
-        v = g[x + L - 1]
-        o[t, x] = v if v < u else u
-
-
-def min_rows(a, L, out):
-    """out[y, x] = min(a[y, x:x+L]): a horizontal window of length L on every row."""
-    wa = a.shape[1]
-    g = np.empty(wa, a.dtype)
-    h = np.empty(wa, a.dtype)
-    for r in range(out.shape[0]):
-        _row_min(a, r, L, g, h, out, r)
+                red[b, nl + x] = a[s, x]
+            for j in range(nr):
+                red[b, nl + w + j] = f if right[j] < 0 else a[s, max(right[j], 0)]
+        if rev_in:
+            for x in range(wp):
+                red[b, x] = c - red[b, x]
+        for k in range(plan.shape[0]):
+            d = max(b + plan[k, 0], 0)
+            s = max(b + plan[k, 1], 0)
+            s1 = max(plan[k, 2], 0)
+            s2 = max(plan[k, 3], 0)
+            for x in range(wp - plan[k, 4]):
+                u = red[s, x]
+                v = red[s, x + s1]
+                u = u if u < v else v
+                v = red[s, x + s2]
+                red[d, x] = u if u < v else v
+        if r < n - 1:
+            continue
+        y = max(r - n + 1, 0)
+        k = 0
+        if not acc:
+            i0 = max(((y + runs[0, 0]) % n) * nh + runs[0, 2], 0)
+            o0 = max(runs[0, 1], 0)
+            k1 = min(1, nrun - 1)
+            i1 = max(((y + runs[k1, 0]) % n) * nh + runs[k1, 2], 0)
+            o1 = max(runs[k1, 1], 0)
+            k2 = min(2, nrun - 1)
+            i2 = max(((y + runs[k2, 0]) % n) * nh + runs[k2, 2], 0)
+            o2 = max(runs[k2, 1], 0)
+            for x in range(wout):
+                u = red[i0, x + o0]
+                v = red[i1, x + o1]
+                u = u if u < v else v
+                v = red[i2, x + o2]
+                out[y, x] = u if u < v else v
+            k = 3
+        while k < nrun:
+            i1 = max(((y + runs[k, 0]) % n) * nh + runs[k, 2], 0)
+            o1 = max(runs[k, 1], 0)
+            k2 = min(k + 1, nrun - 1)
+            i2 = max(((y + runs[k2, 0]) % n) * nh + runs[k2, 2], 0)
+            o2 = max(runs[k2, 1], 0)
+            for x in range(wout):
+                u = out[y, x]
+                v = red[i1, x + o1]
+                u = v if v < u else u
+                v = red[i2, x + o2]
+                out[y, x] = u if u < v else v
+            k += 2
+        if rev_out:
+            for x in range(wout):
+                out[y, x] = c - out[y, x]
 
 
 def min_cols(a, n, out):
@@ -119,115 +175,6 @@ def min_cols(a, n, out):
             u = h[y, x]
             v = g[y + n - 1, x]
             out[y, x] = v if v < u else u
-
-
-def rect_minmax(a, rowmap, left, right, fill, n, m, ismax, out):
-    """out[y, x] = min (max if ``ismax``) over the n x m window at (y, x) of the padded image,
-    in one pass and without the padded copy: for small windows (n, m <= SHORT), uint8 and
-    float64 only (its loops take the C++ compiler minutes per dtype; other dtypes use
-    min_rows/min_cols).
-
-    Padded row ``r`` is image row ``rowmap[r]``, or ``fill[0]`` throughout where that is -1;
-    its first ``len(left)`` samples are the image columns ``left`` and its last ``len(right)``
-    the columns ``right`` (``fill[0]`` where -1), the image row in between. Each padded row is
-    reduced along the row once, into a ring of the last n rows, and each output row is the
-    minimum of the ring: no image-sized intermediate. Scalar loops with non-negative indices
-    (the C++ compiler vectorises them; whole-row expressions on row views did not).
-    """
-    w = a.shape[1]
-    hout, wout = out.shape
-    nl = left.shape[0]
-    nr = right.shape[0]
-    buf = np.empty(nl + w + nr, a.dtype)
-    ring = np.empty((n, wout), a.dtype)
-    f = fill[0]
-    for r in range(hout + n - 1):
-        src = rowmap[r]
-        if src < 0:
-            buf[:] = f
-        else:
-            for j in range(nl):
-                buf[j] = f if left[j] < 0 else a[src, left[j]]
-            for x in range(w):
-                buf[nl + x] = a[src, x]
-            for j in range(nr):
-                buf[nl + w + j] = f if right[j] < 0 else a[src, right[j]]
-        q = r % n
-        for x in range(wout):
-            ring[q, x] = buf[x]
-        for k in range(1, m):
-            if ismax:
-                for x in range(wout):
-                    v = buf[x + k]
-                    ring[q, x] = v if v > ring[q, x] else ring[q, x]
-            else:
-                for x in range(wout):
-                    v = buf[x + k]
-                    ring[q, x] = v if v < ring[q, x] else ring[q, x]
-        if r >= n - 1:
-            y = r - n + 1
-            for x in range(wout):
-                out[y, x] = ring[0, x]
-            for k in range(1, n):
-                if ismax:
-                    for x in range(wout):
-                        v = ring[k, x]
-                        out[y, x] = v if v > out[y, x] else out[y, x]
-                else:
-                    for x in range(wout):
-                        v = ring[k, x]
-                        out[y, x] = v if v < out[y, x] else out[y, x]
-
-
-def min_runs(a, rowmap, left, right, fill, rev, runs, lengths, out):
-    """out[y, x] = min over runs (i, j0, q) of min(p[y+i, x+j0 : x+j0+lengths[q]]), where p is
-    the padded image, not made: it is described by ``rowmap``, ``left``, ``right`` and
-    ``fill[0]`` as in :func:`rect_minmax`. With ``rev``, p holds ``fill[1] - a`` (an exact
-    order-reversing map: ``-0.0 - a`` for floats, ``max - a`` or ``-1 - a`` for integers; the
-    fill is reversed too), so that the wrapper gets a maximum without reversing a copy of the
-    image.
-
-    ``out`` must hold the identity (the dtype's largest value) on entry. Each padded row is
-    built once, reduced once per distinct run length, and each run then costs one comparison
-    per pixel.
-    """
-    w = a.shape[1]
-    hout, wout = out.shape
-    nl = left.shape[0]
-    nr = right.shape[0]
-    wp = nl + w + nr
-    nq = lengths.shape[0]
-    nrun = runs.shape[0]
-    f = fill[0]
-    c = fill[1]
-    p = np.empty((1, wp), a.dtype)
-    g = np.empty(wp, a.dtype)
-    h = np.empty(wp, a.dtype)
-    red = np.empty((nq, wp), a.dtype)
-    for r in range(rowmap.shape[0]):
-        src = rowmap[r]
-        if src < 0:
-            p[0, :] = f
-        else:
-            for j in range(nl):
-                p[0, j] = f if left[j] < 0 else a[src, left[j]]
-            for x in range(w):
-                p[0, nl + x] = a[src, x]
-            for j in range(nr):
-                p[0, nl + w + j] = f if right[j] < 0 else a[src, right[j]]
-        if rev:
-            for x in range(wp):
-                p[0, x] = c - p[0, x]
-        for q in range(nq):
-            _row_min(p, 0, lengths[q], g, h, red, q)
-        for k in range(nrun):
-            y = r - runs[k, 0]
-            if 0 <= y < hout:
-                j0 = max(runs[k, 1], 0)  # known non-negative: the loop vectorises
-                q = runs[k, 2]
-                for x in range(wout):
-                    v = red[q, x + j0]
-                    out[y, x] = v if v < out[y, x] else out[y, x]
 
 
 def _row_sum(a, r, L, g, h, o):

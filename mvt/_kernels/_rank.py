@@ -22,12 +22,12 @@ network, held as data (``mvt.morphology._network`` builds it), run on whole rows
 compare-exchange is one vectorised pass over a row. See that function.
 """
 
-#pythran export rank_runs(uint8[:,:], int64[:,:], int, int, int, int, int, uint8[:,:])
-#pythran export rank_runs(uint16[:,:], int64[:,:], int, int, int, int, int, uint16[:,:])
-#pythran export rank_runs(int32[:,:], int64[:,:], int, int, int, int, int, int32[:,:])
-#pythran export select_net(uint8[:,:],int64[:],int64[:],int64[:],int64[:,:],int,int,uint8[:,:])
-#pythran export select_net(uint16[:,:],int64[:],int64[:],int64[:],int64[:,:],int,int,uint16[:,:])
-#pythran export select_net(int32[:,:],int64[:],int64[:],int64[:],int64[:,:],int,int,int32[:,:])
+#pythran export rank_runs(uint8[:,:] order(C), int64[:,:] order(C), int, int, int, int, int, uint8[:,:] order(C))  # noqa: E501
+#pythran export rank_runs(uint16[:,:] order(C), int64[:,:] order(C), int, int, int, int, int, uint16[:,:] order(C))  # noqa: E501
+#pythran export rank_runs(int32[:,:] order(C), int64[:,:] order(C), int, int, int, int, int, int32[:,:] order(C))  # noqa: E501
+#pythran export select_net(uint8[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),int,int,uint8[:,:] order(C))  # noqa: E501
+#pythran export select_net(uint16[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),int,int,uint16[:,:] order(C))  # noqa: E501
+#pythran export select_net(int32[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),int,int,int32[:,:] order(C))  # noqa: E501
 import numpy as np
 
 
@@ -130,17 +130,17 @@ def select_net(a, rowmap, left, right, prog, nrows, top, out):
     t = np.empty((nrows, wp), a.dtype)
     for y in range(hout):
         for r in range(n):
-            src = rowmap[y + r]
+            src = max(rowmap[y + r], 0)
             for j in range(nl):
-                t[r, j] = a[src, left[j]]
+                t[r, j] = a[src, max(left[j], 0)]
             for x in range(w):
                 t[r, nl + x] = a[src, x]
             for j in range(nr):
-                t[r, nl + w + j] = a[src, right[j]]
+                t[r, nl + w + j] = a[src, max(right[j], 0)]
         for k in range(prog.shape[0]):
             code = prog[k, 0]
-            d = prog[k, 1]
-            s = prog[k, 2]
+            d = max(prog[k, 1], 0)
+            s = max(prog[k, 2], 0)
             length = wp - prog[k, 4]
             if code == 0:
                 for x in range(length):
@@ -162,5 +162,6 @@ def select_net(a, rowmap, left, right, prog, nrows, top, out):
                 sh = max(prog[k, 3], 0)  # non-negative, so the copy vectorises
                 for x in range(length):
                     t[d, x] = t[s, x + sh]
+        tp = max(top, 0)  # non-negative indices throughout, so that every loop vectorises
         for x in range(wout):
-            out[y, x] = t[top, x]
+            out[y, x] = t[tp, x]

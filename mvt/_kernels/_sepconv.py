@@ -16,10 +16,10 @@ step >= 1.
 import numpy as np
 
 
-#pythran export sepconv(float64[:,:], float64[:], float64[:], int, int)
-#pythran export sepconv(uint8[:,:], float64[:], float64[:], int, int)
-#pythran export sepconv(uint16[:,:], float64[:], float64[:], int, int)
-#pythran export sepconv(float32[:,:], float64[:], float64[:], int, int)
+#pythran export sepconv(float64[:,:] order(C), float64[:], float64[:], int, int)
+#pythran export sepconv(uint8[:,:] order(C), float64[:], float64[:], int, int)
+#pythran export sepconv(uint16[:,:] order(C), float64[:], float64[:], int, int)
+#pythran export sepconv(float32[:,:] order(C), float64[:], float64[:], int, int)
 def sepconv(im, kcol, krow, replicate, step):
     h, w = im.shape
     nc = kcol.shape[0]

@@ -8,7 +8,7 @@ is one fused expression over the padded image: no intermediate arrays when compi
 import numpy as np
 
 
-#pythran export sobel_xy(float64[:,:])
+#pythran export sobel_xy(float64[:,:] order(C))
 def sobel_xy(p):
     """``(ih, iv)``: ``I(x+1) - I(x-1)`` smoothed [1, 2, 1] down the columns, and ``I(y+1) -
     I(y-1)`` smoothed along the rows; positive for intensity increasing right / downward."""
@@ -19,7 +19,7 @@ def sobel_xy(p):
     return ih, iv
 
 
-#pythran export sobel_mag(float64[:,:])
+#pythran export sobel_mag(float64[:,:] order(C))
 def sobel_mag(p):
     """``sqrt(ih**2 + iv**2)`` without storing ``ih`` and ``iv`` (when compiled)."""
     return np.sqrt(((p[:-2, 2:] + 2.0 * p[1:-1, 2:] + p[2:, 2:])

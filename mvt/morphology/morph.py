@@ -1,11 +1,12 @@
 """Greyscale morphology: imorph, iopen, iclose.
 
 The minimum/maximum over a structuring element is computed by the kernel ``mvt._kernels._morph``
-(hot: a naive loop costs one comparison per element of the window per pixel). A full rectangle
-is separable: a horizontal pass then a vertical pass, each a van Herk/Gil-Werman running minimum
-(3 comparisons per pixel whatever the size). Any other shape (``kcircle``, a cross, an annulus)
-is decomposed into its horizontal runs: each padded row is reduced once per distinct run length,
-and each run then costs one comparison per pixel.
+(hot: a naive loop costs one comparison per element of the window per pixel). The element is
+decomposed into its horizontal runs; each padded row is reduced once per distinct run length, in
+about log3(L) passes for a run of L samples (:func:`_row_plan`), and each output row is then the
+minimum of its runs' reduced rows. Tall rectangles are reduced along the rows that way and down
+the columns by the van Herk/Gil-Werman running minimum (3 comparisons per pixel whatever the
+height).
 
 References
 ----------
@@ -27,10 +28,12 @@ from ._window import SE, check_edge, check_no_nan, out_shape, pad, pad_maps, par
 
 __all__ = ["iclose", "imorph", "iopen"]
 
-# Rectangles up to this size each way are reduced directly (SHORT in mvt/_kernels/_morph.py),
-# in one pass for these working dtypes (bool is viewed as uint8).
-_SHORT = 8
-_RECT_DTYPES = (np.dtype(np.uint8), np.dtype(np.float64))
+# A rectangle this tall or taller goes down the columns by van Herk (min_cols) rather than by
+# gathering its n rows for every output row (n / 2 passes).
+_TALL = 9
+# min_runs keeps the reduced rows of the last n padded rows; an element whose ring would be
+# larger than this is done in bands of rows, each band's minimum taken with the ones before.
+_RING_BYTES = 8 << 20
 # Working dtypes of the kernel, and how every other dtype maps onto one of them exactly.
 _KERNEL_DTYPES = {np.dtype(t) for t in (np.uint8, np.uint16, np.int32, np.int64, np.float32,
                                           np.float64)}
@@ -81,54 +84,94 @@ def _bottom(dt: np.dtype) -> Any:
     return -np.inf if dt.kind == "f" else np.iinfo(dt).min
 
 
+def _row_plan(lengths: Any) -> tuple[np.ndarray, dict[int, int]]:
+    """The steps by which ``min_runs`` makes, from a padded row, its minima over each length.
+
+    Row 0 of a block holds the padded row (the minima over 1 sample). A step ``(d, s, s1, s2,
+    L - 1)`` makes row d, the minima over L samples, as the minimum of row s at x, x + s1 and
+    x + s2. Lengths 3, 9, 27, ... are made from the one before (s1, s2 = c, 2c), and any other
+    length L in one step from the largest such c <= L (s2 = L - c, s1 = s2 // 2: the three
+    windows of c samples cover [x, x + L) because s1 <= c and s2 - s1 <= c). Returns the steps
+    (int64, (K, 5)) and the row that holds each length.
+    """
+    rows = {1: 0}
+    steps = []
+    c = 1
+    for L in sorted({int(v) for v in lengths}):
+        while 3 * c <= L:
+            steps.append((len(rows), rows[c], c, 2 * c, 3 * c - 1))
+            rows[3 * c] = len(rows)
+            c *= 3
+        if L not in rows:
+            s2 = L - c
+            steps.append((len(rows), rows[c], s2 // 2, s2, L - 1))
+            rows[L] = len(rows)
+    return np.array(steps, np.int64).reshape(-1, 5), rows
+
+
+def _kernel_runs(runs: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """``min_runs``' plan, runs ``(i, j0, row of the length)`` and rows per block for ``runs``
+    ``(i, j0, L)``."""
+    plan, rows = _row_plan(runs[:, 2])
+    kr = runs.copy()
+    kr[:, 2] = [rows[int(L)] for L in runs[:, 2]]
+    return plan, kr, len(rows)
+
+
+def _bands(se: SE, width: int, itemsize: int) -> list[tuple[int, int, np.ndarray]]:
+    """``se``'s runs cut into bands of whole rows, each band's ring (rows x reduced rows x
+    padded ``width``) within ``_RING_BYTES``; rows count from the band's first."""
+    bands = []
+    runs = se.runs
+    n = se.shape[0]
+    i0 = 0
+    while i0 < n:
+        i1 = i0 + 1
+        while i1 < n:
+            band = runs[(runs[:, 0] >= i0) & (runs[:, 0] <= i1)]
+            if (i1 + 1 - i0) * len(_row_plan(band[:, 2])[1]) * width * itemsize > _RING_BYTES:
+                break
+            i1 += 1
+        band = runs[(runs[:, 0] >= i0) & (runs[:, 0] < i1)].copy()
+        if band.size:  # rows of the element that are all off add nothing
+            band[:, 0] -= i0
+            bands.append((i0, i1, band))
+        i0 = i1
+    return bands
+
+
 def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: str,
                maximum: bool = False) -> np.ndarray:
-    """The windowed minimum (or maximum) of one 2-D working plane; 'none' excludes outside
-    pixels. A maximum is ``reverse(min(reverse(a)))``, the reversals done in place on the
-    padded copy and on the result."""
+    """The windowed minimum (or maximum) of one 2-D C-contiguous working plane; 'none'
+    excludes outside pixels. A maximum is ``reverse(min(reverse(a)))``, the kernel reversing
+    each row it reads and writes (:func:`_reversal`)."""
     from .._kernels import load
 
     k = load("_morph", backend)
     hout, wout = out_shape(work.shape, se, edge, func)
+    dt = work.dtype
+    rowmap, left, right = pad_maps(work.shape, se, edge)
+    fills = np.array([_bottom(dt) if maximum else _top(dt), _reversal(dt)], dt)
     n, m = se.shape
-    if se.is_rectangle and n <= _SHORT and m <= _SHORT and work.dtype in _RECT_DTYPES:
-        # small rectangles: one pass with a ring of rows, no padded copy and no reversal
-        out = np.empty((hout, wout), work.dtype)
-        fill = np.array([_bottom(work.dtype) if maximum else _top(work.dtype)], work.dtype)
-        k.rect_minmax(work, *pad_maps(work.shape, se, edge), fill, n, m, maximum, out)
-        return out
-    if se.is_rectangle:
+    if se.is_rectangle and n >= _TALL:
+        # along the rows (the result still reversed for a maximum), then down the columns
+        plan, runs, nh = _kernel_runs(np.array([[0, 0, m]], np.int64))
+        rows = np.empty((rowmap.size, wout), dt)
+        k.min_runs(work, rowmap, left, right, fills, maximum, False, False, plan, runs, nh, rows)
+        out = np.empty((hout, wout), dt)
+        k.min_cols(rows, n, out)
         if maximum:
-            p = pad(work, se, edge, _bottom(work.dtype))
-            if p is work:
-                p = work.copy()
-            _reverse_inplace(p)
-        else:
-            p = pad(work, se, edge, _top(work.dtype))
-        if m > 1:
-            rows = np.empty((p.shape[0], wout), work.dtype)
-            k.min_rows(p, m, rows)
-        else:
-            rows = p
-        if n > 1:
-            out = np.empty((hout, wout), work.dtype)
-            k.min_cols(rows, n, out)
-        else:
-            out = rows
-        if out is work:  # a 1x1 element with 'trim'
-            out = out.copy()
-    else:
-        # the kernel reverses each padded row as it makes it: no reversed copy of the image
-        fill = _bottom(work.dtype) if maximum else _top(work.dtype)
-        fills = np.array([fill, _reversal(work.dtype)], work.dtype)
-        out = np.full((hout, wout), _top(work.dtype), work.dtype)
-        k.min_runs(np.ascontiguousarray(work), *pad_maps(work.shape, se, edge), fills, maximum,
-                   se.qruns, se.lengths, out)
-        if edge == "none" and not se.origin_on:
-            # A window may then miss the image entirely: refuse rather than invent a value.
-            check_not_empty(work.shape, se, func)
-    if maximum:
-        _reverse_inplace(out)
+            _reverse_inplace(out)
+        return out
+    out = np.empty((hout, wout), dt)
+    bands = _bands(se, left.size + work.shape[1] + right.size, dt.itemsize)
+    for b, (i0, i1, band) in enumerate(bands):
+        plan, runs, nh = _kernel_runs(band)
+        k.min_runs(work, rowmap[i0:i1 + hout - 1], left, right, fills, maximum,
+                   maximum and b == len(bands) - 1, b > 0, plan, runs, nh, out)
+    if edge == "none" and not se.origin_on:
+        # A window may then miss the image entirely: refuse rather than invent a value.
+        check_not_empty(work.shape, se, func)
     return out
 
 
