@@ -7,7 +7,8 @@ outputs, errors) are in ``CONVENTIONS.md`` of the project.
 
 ``import mvt`` is cheap: each chapter's subpackage is imported on first use of one of its names.
 ``mvt.BACKEND`` says whether the compiled (``"pythran"``) or plain Python (``"python"``) kernels
-are in use, ``mvt.SIMD`` which compiled build (``"avx2"`` or ``"baseline"``; ``"none"``).
+are in use, ``mvt.SIMD`` which compiled build (``"avx512"``, ``"avx2"`` or ``"baseline"``;
+``"none"``).
 """
 
 from __future__ import annotations

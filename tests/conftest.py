@@ -35,8 +35,11 @@ def _backends() -> list[str]:
     names = ["python"]
     if _compiled("_pnm") is not None or os.environ.get("MVT_REQUIRE_COMPILED") == "1":
         names.insert(0, "pythran")
-        if SIMD == "avx2":  # the AVX2 builds are "pythran"; test the baseline builds too
-            names.insert(1, "pythran-baseline")
+        # "pythran" is the widest build the processor runs: test the narrower ones too
+        if SIMD == "avx512":
+            names.insert(1, "pythran-avx2")
+        if SIMD in ("avx2", "avx512"):
+            names.insert(-1, "pythran-baseline")
     return names
 
 

@@ -75,33 +75,45 @@ def test_import_is_cheap():
 
 def test_backend_is_reported():
     assert mvt.BACKEND in ("pythran", "python")
-    assert mvt.SIMD in (("avx2", "baseline") if mvt.BACKEND == "pythran" else ("none",))
+    levels = ("avx512", "avx2", "baseline") if mvt.BACKEND == "pythran" else ("none",)
+    assert mvt.SIMD in levels
 
 
-def _simd_kernels() -> list[str]:
+def _listed(name: str) -> list[str]:
     text = (ROOT / "mvt" / "_kernels" / "meson.build").read_text()
-    return re.findall(r"'(\w+)'", re.search(r"simd_kernels = \[(.*?)\]", text, re.S).group(1))
+    return re.findall(r"'(\w+)'", re.search(name + r" = \[(.*?)\]", text, re.S).group(1))
 
 
-def test_avx2_builds_load_where_the_processor_has_avx2():
+def test_simd_builds_load_where_the_processor_runs_them():
     from mvt._kernels import _compiled, load
 
-    if mvt.SIMD != "avx2":
+    if mvt.SIMD not in ("avx2", "avx512"):
         pytest.skip(f"SIMD is {mvt.SIMD!r}")
-    assert _simd_kernels()
-    for k in _simd_kernels():
-        assert load(k).__name__ == f"mvt._kernels.{k}_avx2", k
+    simd, avx512 = _listed("simd_kernels"), _listed("avx512_kernels")
+    assert simd and avx512 and set(avx512) <= set(simd)
+    for k in simd:
+        best = "avx512" if mvt.SIMD == "avx512" and k in avx512 else "avx2"
+        assert load(k).__name__ == f"mvt._kernels.{k}_{best}", k
+        assert load(k, "pythran-avx2").__name__ == f"mvt._kernels.{k}_avx2", k
         assert load(k, "pythran-baseline").__name__ == f"mvt._kernels.{k}", k
         assert _compiled(k) is not None
 
 
-def test_simd_flag_selects_the_baseline_builds():
-    code = "import mvt, mvt._kernels as K; print(mvt.SIMD, K.load('_sepconv').__name__)"
-    env = {"MVT_SIMD": "baseline", "PATH": "/usr/bin:/bin"}
+@pytest.mark.parametrize("cap", ["baseline", "avx2"])
+def test_simd_flag_caps_the_builds(cap):
+    from mvt._kernels import _LEVELS
+
+    kernel = _listed("avx512_kernels")[0]
+    code = f"import mvt, mvt._kernels as K; print(mvt.SIMD, K.load('{kernel}').__name__)"
+    env = {"MVT_SIMD": cap, "PATH": "/usr/bin:/bin"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
                          check=True)
-    expected = ("baseline mvt._kernels._sepconv" if mvt.BACKEND == "pythran"
-                else "none mvt._kernels._sepconv_py")
+    if mvt.BACKEND != "pythran":
+        expected = f"none mvt._kernels.{kernel}_py"
+    else:
+        level = min(_LEVELS.index(cap), _LEVELS.index(mvt.SIMD))  # never above what runs here
+        suffix = "" if level == 0 else "_" + _LEVELS[level]
+        expected = f"{_LEVELS[level]} mvt._kernels.{kernel}{suffix}"
     assert out.stdout.strip() == expected
 
 

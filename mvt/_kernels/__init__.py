@@ -11,10 +11,11 @@ fallback. :func:`load` picks one:
 ``BACKEND`` is ``"pythran"`` when the compiled kernels are in use and ``"python"`` otherwise. It is
 decided once, from the probe kernel ``_pnm``, so that every kernel of a session uses one backend.
 
-Some kernels are also built for AVX2 (``NAME_avx2``, see ``meson.build``). ``SIMD`` is ``"avx2"``
-when the processor runs that code (the ``_cpu`` probe) and ``"baseline"`` otherwise, or when
-``MVT_SIMD=baseline`` asks for the baseline builds; ``"none"`` with the plain Python kernels. Both
-builds give the same numbers (no fused multiply-adds), only faster.
+Some kernels are also built for AVX2 (``NAME_avx2``) and some of those for AVX-512
+(``NAME_avx512``, F/CD/DQ/BW/VL; see ``meson.build``). ``SIMD`` is the widest of ``"avx512"``,
+``"avx2"`` and ``"baseline"`` that the processor runs (the ``_cpu`` probe) and that
+``MVT_SIMD`` allows (``MVT_SIMD=avx2`` or ``baseline`` caps it); ``"none"`` with the plain Python
+kernels. Every build gives the same numbers (no fused multiply-adds), only faster.
 
 Kernels do not check bounds when compiled: a kernel is only ever called by a wrapper that has
 validated and normalised its arguments (dtype, contiguity, shape, index ranges).
@@ -31,7 +32,9 @@ from types import ModuleType
 __all__ = ["BACKEND", "BACKENDS", "SIMD", "load"]
 
 # the names load() takes
-BACKENDS = ("pythran", "pythran-baseline", "python")
+BACKENDS = ("pythran", "pythran-avx2", "pythran-baseline", "python")
+# SIMD levels, narrowest first, and the suffix of their builds
+_LEVELS = ("baseline", "avx2", "avx512")
 
 _EXTENSION_SUFFIXES = tuple(importlib.machinery.EXTENSION_SUFFIXES)
 
@@ -64,10 +67,10 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     ----------
     name : str
         Kernel module name, e.g. ``"_pnm"``.
-    backend : {"pythran", "pythran-baseline", "python"}, optional
+    backend : {"pythran", "pythran-avx2", "pythran-baseline", "python"}, optional
         Ask for one backend explicitly (the tests compare them). ``"pythran"`` is the fastest
-        build this processor runs (AVX2 where :data:`SIMD` says so); ``"pythran-baseline"`` the
-        build for every processor of the architecture.
+        build this processor runs (as :data:`SIMD` says); ``"pythran-avx2"`` the fastest at
+        most AVX2; ``"pythran-baseline"`` the build for every processor of the architecture.
 
     Raises
     ------
@@ -80,10 +83,15 @@ def load(name: str, backend: str | None = None) -> ModuleType:
         return _plain(name)
     if backend not in BACKENDS:
         raise ValueError(f"load: backend must be one of {BACKENDS}, got {backend!r}")
-    if backend == "pythran" and SIMD == "avx2":
-        module = _compiled(name + "_avx2")
+    top = _LEVELS.index(SIMD) if SIMD in _LEVELS else 0
+    if backend == "pythran-avx2":
+        top = min(top, 1)
+    elif backend == "pythran-baseline":
+        top = 0
+    for level in reversed(_LEVELS[1:top + 1]):
+        module = _compiled(f"{name}_{level}")
         if module is not None:
-            return module  # else: a kernel with a baseline build only
+            return module  # else: a kernel with narrower builds only
     module = _compiled(name)
     if module is None:
         raise ImportError(
@@ -114,13 +122,14 @@ BACKEND: str = _decide_backend()
 def _decide_simd() -> str:
     if BACKEND != "pythran":
         return "none"
-    if os.environ.get("MVT_SIMD", "").strip().lower() == "baseline":
-        return "baseline"
+    cap = os.environ.get("MVT_SIMD", "").strip().lower()
+    cap = _LEVELS.index(cap) if cap in _LEVELS else len(_LEVELS) - 1
     try:
         from . import _cpu
-    except ImportError:  # not x86-64, or built without the AVX2 variants
+    except ImportError:  # not x86-64, or built without the SIMD variants
         return "baseline"
-    return "avx2" if _cpu.avx2() else "baseline"
+    runs = [True, _cpu.avx2(), _cpu.avx2() and _cpu.avx512()]
+    return _LEVELS[max(i for i in range(cap + 1) if runs[i])]
 
 
 SIMD: str = _decide_simd()

@@ -1,8 +1,10 @@
 // What the processor running mvt can do, for mvt._kernels.load: which build of a kernel to use.
 //
-// Kernels listed in simd_kernels (mvt/_kernels/meson.build) are compiled twice on x86-64: for
-// the baseline instruction set every x86-64 processor has, and with AVX2 as NAME_avx2. The AVX2
-// build is only imported where avx2() is true, so one wheel runs on every processor.
+// Kernels listed in simd_kernels (mvt/_kernels/meson.build) are compiled more than once on
+// x86-64: for the baseline instruction set every x86-64 processor has, with AVX2 as NAME_avx2,
+// and those in avx512_kernels with AVX-512 (F, CD, DQ, BW, VL) as NAME_avx512. A build is only
+// imported where the probe below says the processor runs it, so one wheel runs on every
+// processor.
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 
@@ -16,8 +18,23 @@ static PyObject *avx2(PyObject *, PyObject *) {
 #endif
 }
 
+static PyObject *avx512(PyObject *, PyObject *) {
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__))
+    // the extensions the NAME_avx512 builds are compiled with (those of Skylake-SP and later)
+    __builtin_cpu_init();
+    return PyBool_FromLong(
+        __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
+        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512vl"));
+#else
+    Py_RETURN_FALSE;
+#endif
+}
+
 static PyMethodDef methods[] = {
     {"avx2", avx2, METH_NOARGS, "avx2() -> bool: whether this processor and OS run AVX2 code."},
+    {"avx512", avx512, METH_NOARGS,
+     "avx512() -> bool: whether this processor and OS run AVX-512 F/CD/DQ/BW/VL code."},
     {nullptr, nullptr, 0, nullptr},
 };
 

@@ -21,16 +21,24 @@ kernels = [
 ]
 
 # The kernels whose loops gain from wider vectors are also compiled with AVX2 on x86-64, as
-# NAME_avx2; load() imports that build only where _cpu.avx2() says the processor runs it, so a
-# wheel still runs on every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so both
-# builds (and the plain Python) round alike.
+# NAME_avx2, and those of avx512_kernels with AVX-512 F/CD/DQ/BW/VL (512-bit vectors; xsimd
+# wants DQ with BW) as NAME_avx512;
+# load() imports the widest build that _cpu says the processor runs, so a wheel still runs on
+# every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so all builds (and the
+# plain Python) round alike.
 simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank']
-avx2_args = []
+avx512_kernels = ['_sepconv', '_morph', '_harris', '_rank']
+simd_builds = {}
 if use_pythran and host_machine.cpu_family() == 'x86_64'
   cxx = meson.get_compiler('cpp')
   if cxx.has_argument('-mavx2') and cxx.has_argument('-ffp-contract=off')
-    avx2_args = ['-mavx2', '-ffp-contract=off']
+    simd_builds += {'avx2': ['-mavx2', '-ffp-contract=off']}
     py.extension_module('_cpu', '_cpu.cpp', install: true, subdir: 'mvt/_kernels')
+    avx512 = ['-mavx512f', '-mavx512cd', '-mavx512dq', '-mavx512bw', '-mavx512vl',
+              '-mprefer-vector-width=512']
+    if cxx.has_multi_arguments(avx512)
+      simd_builds += {'avx512': avx512 + ['-ffp-contract=off']}
+    endif
   endif
 endif
 
@@ -43,13 +51,16 @@ foreach k : kernels
                         command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
     py.extension_module(k, cpp, dependencies: pythran_dep, override_options: ['optimization=3'],
                         install: true, subdir: 'mvt/_kernels')
-    if avx2_args.length() > 0 and simd_kernels.contains(k)
-      # pythran names the module after its output file: PyInit_NAME_avx2
-      cpp_avx2 = custom_target(k + '_avx2_cpp', input: k + '.py', output: k + '_avx2.cpp',
-                               command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
-      py.extension_module(k + '_avx2', cpp_avx2, dependencies: pythran_dep, cpp_args: avx2_args,
-                          override_options: ['optimization=3'], install: true,
-                          subdir: 'mvt/_kernels')
-    endif
+    foreach level, args : simd_builds
+      if simd_kernels.contains(k) and (level == 'avx2' or avx512_kernels.contains(k))
+        # pythran names the module after its output file: PyInit_NAME_avx2
+        simd_cpp = custom_target(k + '_' + level + '_cpp', input: k + '.py',
+                                 output: k + '_' + level + '.cpp',
+                                 command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
+        py.extension_module(k + '_' + level, simd_cpp, dependencies: pythran_dep,
+                            cpp_args: args, override_options: ['optimization=3'],
+                            install: true, subdir: 'mvt/_kernels')
+      endif
+    endforeach
   endif
 endforeach
