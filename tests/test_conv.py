@@ -56,14 +56,20 @@ def test_sepconv_kernel_matches_matlab_crop(backend, shape, klens):
     r0, c0 = klens[0] // 2, klens[1] // 2
     zero = convolve2d(im, np.outer(kc, kr), "full")[r0:r0 + shape[0], c0:c0 + shape[1]]
     rep = _replicate_reference(im, kc, kr)
-    k = load("_sepconv", backend)
+    k, py = load("_sepconv", backend), load("_sepconv", "python")
+
+    def run(kern, replicate, step):
+        out = np.zeros((-(-shape[0] // step), -(-shape[1] // step)))
+        kern.sepconv(im, kc, kr, replicate, step, out)
+        return out
+
     for step in (1, 2, 3):
-        out = k.sepconv(im, kc, kr, 0, step)
+        out = run(k, 0, step)
         np.testing.assert_allclose(out, zero[::step, ::step], atol=1e-12)
-        np.testing.assert_array_equal(out, load("_sepconv", "python").sepconv(im, kc, kr, 0, step))
-        out = k.sepconv(im, kc, kr, 1, step)
+        np.testing.assert_array_equal(out, run(py, 0, step))
+        out = run(k, 1, step)
         np.testing.assert_allclose(out, rep[::step, ::step], atol=1e-12)
-        np.testing.assert_array_equal(out, load("_sepconv", "python").sepconv(im, kc, kr, 1, step))
+        np.testing.assert_array_equal(out, run(py, 1, step))
 
 
 @pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.float64, np.int16, bool])

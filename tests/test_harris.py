@@ -216,8 +216,10 @@ def test_kernels_backends_identical(backend):
     k, kp = load("_harris", backend), load("_harris", "python")
     im = rng.random((2, 23, 19)) * 255
     kc, kr, g = np.ones(3) / 3, np.array([-1.0, 0, 1]), mvt.kgauss(1)[2] / mvt.kgauss(1)[2].sum()
-    for a, b in zip(k.harris_separable(im, kc, kr, g, 0.04, True),
-                    kp.harris_separable(im, kc, kr, g, 0.04, True), strict=True):
+    outs = [np.full((23, 19), np.nan) for _ in range(8)]  # every element must be written
+    k.harris_separable(im, kc, kr, g, 0.04, True, *outs[:4])
+    kp.harris_separable(im, kc, kr, g, 0.04, True, *outs[4:])
+    for a, b in zip(outs[:4], outs[4:], strict=True):
         assert np.array_equal(a, b)
     a2 = np.ascontiguousarray(im[0])
     for f in ("conv_rows", "conv_cols"):

@@ -180,11 +180,31 @@ def test_mono_kernel_backends_agree(backend, dtype):
     from mvt._kernels import load
 
     rgb = np.random.default_rng(9).integers(0, 256, (5, 7, 3)).astype(dtype)
-    out = load("_mono", backend).mono(rgb, 0.299, 0.587, 0.114)
-    np.testing.assert_array_equal(out, load("_mono", "python").mono(rgb, 0.299, 0.587, 0.114))
+    out, ref = np.empty((5, 7)), np.empty((5, 7))
+    load("_mono", backend).mono(rgb, 0.299, 0.587, 0.114, out)
+    load("_mono", "python").mono(rgb, 0.299, 0.587, 0.114, ref)
+    np.testing.assert_array_equal(out, ref)
     x = rgb.astype(float)
     np.testing.assert_allclose(out, 0.299 * x[..., 0] + 0.587 * x[..., 1] + 0.114 * x[..., 2],
                                rtol=1e-15)
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.bool_])
+def test_inormhist_kernels_agree_with_numpy(backend, dtype, monkeypatch):
+    # the level histogram and look-up table of mvt/_kernels/_mono.py against np.bincount
+    import mvt._kernels as K
+
+    im = np.random.default_rng(4).integers(0, 3000, (37, 53))
+    im = (im > 1500) if dtype == np.bool_ else (im % (256 if dtype == np.uint8 else 3000))
+    im = im.astype(dtype)
+    counts = np.bincount(im.ravel().astype(np.intp))
+    cdf = np.cumsum(counts)
+    c0 = cdf[counts > 0][0]
+    expected = ((cdf - c0) * (255.0 / (cdf[-1] - c0)))[im.astype(np.intp)]
+    load = K.load
+    monkeypatch.setattr(K, "load", lambda name, b=None: load(name, backend))
+    np.testing.assert_array_equal(mvt.inormhist(im), expected)
+    np.testing.assert_array_equal(mvt.inormhist(np.asfortranarray(im)), expected)
 
 
 def test_imono_other_dtypes_and_views():

@@ -13,7 +13,7 @@ Convolutions follow MATLAB ``conv2(a, k, 'same')``: true convolution, zeros outs
 #pythran export conv_rows(float64[:, :] order(C), float64[:])
 #pythran export conv_cols(float64[:, :] order(C), float64[:])
 #pythran export strength(float64[:, :] order(C), float64[:, :] order(C), float64[:, :] order(C), float64, bool)  # noqa: E501
-#pythran export harris_separable(float[:, :, :] order(C), float[], float[], float[], float, bool)
+#pythran export harris_separable(float[:, :, :] order(C), float[], float[], float[], float, bool, float[:, :] order(C), float[:, :] order(C), float[:, :] order(C), float[:, :] order(C))  # noqa: E501
 #pythran export local_maxima(float64[:, :] order(C), int64, float64)
 #pythran export select_separated(int64[:], int64[:], float64, int64, int64, int64, int64)
 import numpy as np
@@ -62,13 +62,14 @@ def conv_rows(a, k):
     return out
 
 
-def harris_separable(im, kc, kr, g, k, harris):
+def harris_separable(im, kc, kr, g, k, harris, C, a, b, c):
     """The whole corner-strength computation of iharris, band by band.
 
     ``im`` is ``(P, H, W)`` (planes first); the x-derivative kernel is ``outer(kc, kr)`` (its
-    transpose gives the y derivative) and the smoothing kernel ``outer(g, g)``. Returns
-    ``(C, a, b, c)``: the strength and the smoothed ``Ix^2``, ``Iy^2``, ``Ix Iy`` summed over the
-    planes, each ``(H, W)`` float64; the same numbers, up to rounding order, as
+    transpose gives the y derivative) and the smoothing kernel ``outer(g, g)``. Writes ``C, a,
+    b, c`` (each ``(H, W)`` float64, allocated by the wrapper: NumPy puts large arrays on huge
+    pages): the strength and the smoothed ``Ix^2``, ``Iy^2``, ``Ix Iy`` summed over the
+    planes; the same numbers, up to rounding order, as
     :func:`conv_cols`, :func:`conv_rows` and :func:`strength` applied in turn. The image is
     processed in bands of rows so that the intermediates stay in the cache; each band
     recomputes the few products rows its smoothing needs above and below it. All the work is
@@ -93,10 +94,6 @@ def harris_separable(im, kc, kr, g, k, harris):
     va = np.zeros(m)
     vb = np.zeros(m)
     vx = np.zeros(m)
-    C = np.zeros((n, m))
-    a = np.zeros((n, m))
-    b = np.zeros((n, m))
-    c = np.zeros((n, m))
     for r0 in range(0, n, band):
         r1 = min(r0 + band, n)
         p0 = max(r0 - cg, 0)
@@ -128,7 +125,6 @@ def harris_separable(im, kc, kr, g, k, harris):
                 C[i] = ai * bi - ci * ci - k * t * t
             else:
                 C[i] = np.where(t != 0.0, (ai * bi - ci * ci) / np.where(t != 0.0, t, 1.0), 0.0)
-    return C, a, b, c
 
 
 def _vconv(img, i, k, c, n, out):

@@ -1,12 +1,44 @@
-"""Weighted sum of the three planes of an RGB image (mvt.monadic.ops.imono).
+"""Monadic operations in one pass over the pixels: imono's weighted sum of the three planes of
+an RGB image, and inormhist's histogram of integer levels and look-up table.
 
-One pass over the interleaved pixels, no temporaries when compiled. The wrapper passes a
-C-contiguous (H, W, 3) array of an exported dtype and Python floats.
+The whole-array forms in NumPy make image-sized temporaries (a float64 copy per plane; an
+int64 copy of the levels for ``np.bincount`` and again for ``lut[levels]``). These loops make
+none. The wrappers pass C-contiguous arrays of an exported dtype, and the float64 output: NumPy
+allocates a large array on huge pages, where an array allocated here costs a page fault every
+4 KiB (a fresh 2048x2048 float64 output: ~5.5 ms against ~14 ms).
 """
 
+#pythran export mono(uint8[:,:,:] order(C), float64, float64, float64, float64[:,:] order(C))
+#pythran export mono(uint16[:,:,:] order(C), float64, float64, float64, float64[:,:] order(C))
+#pythran export mono(float64[:,:,:] order(C), float64, float64, float64, float64[:,:] order(C))
+#pythran export level_counts(uint8[:,:] order(C), int)
+#pythran export level_counts(uint16[:,:] order(C), int)
+#pythran export apply_lut(uint8[:,:] order(C), float64[:], float64[:,:] order(C))
+#pythran export apply_lut(uint16[:,:] order(C), float64[:], float64[:,:] order(C))
+import numpy as np
 
-#pythran export mono(uint8[:,:,:] order(C), float64, float64, float64)
-#pythran export mono(uint16[:,:,:] order(C), float64, float64, float64)
-#pythran export mono(float64[:,:,:] order(C), float64, float64, float64)
-def mono(rgb, wr, wg, wb):
-    return wr * rgb[:, :, 0] + wg * rgb[:, :, 1] + wb * rgb[:, :, 2]
+
+def mono(rgb, wr, wg, wb, out):
+    """out = ``wr * R + wg * G + wb * B`` (in that order of additions)."""
+    for y in range(out.shape[0]):
+        for x in range(out.shape[1]):
+            out[y, x] = wr * rgb[y, x, 0] + wg * rgb[y, x, 1] + wb * rgb[y, x, 2]
+
+
+def level_counts(a, nbins):
+    """How many pixels hold each level ``0 .. nbins - 1`` (every level of ``a`` is below
+    ``nbins``). Four partial histograms, by column modulo 4, so that a run of equal levels does
+    not make each increment wait for the one before."""
+    h, w = a.shape
+    part = np.zeros((4, nbins), np.int64)
+    for y in range(h):
+        for x in range(w):
+            part[x & 3, a[y, x]] += 1
+    return part[0] + part[1] + part[2] + part[3]
+
+
+def apply_lut(a, lut, out):
+    """out = ``lut[a]`` (every level of ``a`` indexes ``lut``)."""
+    for y in range(out.shape[0]):
+        for x in range(out.shape[1]):
+            out[y, x] = lut[a[y, x]]

@@ -9,26 +9,26 @@ buffer, which the row kernel then filters, so the intermediate never exceeds one
 value is 0 (``replicate == 0``) or the nearest border pixel (``replicate != 0``). Only rows and
 columns ``0, step, 2 step, ...`` are computed (decimation for ipyramid/ishrink).
 
-The wrapper passes a C-contiguous 2-D image with H, W >= 1, 1-D kernels of length >= 1 and
-step >= 1.
+The wrapper passes a C-contiguous 2-D image with H, W >= 1, 1-D kernels of length >= 1,
+step >= 1, and ``out``, zeros of shape ``(ceil(H / step), ceil(W / step))``: allocated by NumPy,
+which puts a large array on huge pages (one allocated here faults every 4 KiB: a fresh 2048x2048
+float64 array costs ~14 ms against ~5.5 ms).
 """
 
 import numpy as np
 
 
-#pythran export sepconv(float64[:,:] order(C), float64[:], float64[:], int, int)
-#pythran export sepconv(uint8[:,:] order(C), float64[:], float64[:], int, int)
-#pythran export sepconv(uint16[:,:] order(C), float64[:], float64[:], int, int)
-#pythran export sepconv(float32[:,:] order(C), float64[:], float64[:], int, int)
-def sepconv(im, kcol, krow, replicate, step):
+#pythran export sepconv(float64[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
+#pythran export sepconv(uint8[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
+#pythran export sepconv(uint16[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
+#pythran export sepconv(float32[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
+def sepconv(im, kcol, krow, replicate, step, out):
     h, w = im.shape
     nc = kcol.shape[0]
     nr = krow.shape[0]
     rc = nc // 2
     rr = nr // 2
-    ho = (h + step - 1) // step
-    wo = (w + step - 1) // step
-    out = np.zeros((ho, wo))
+    ho, wo = out.shape
     buf = np.zeros(w)
     for yo in range(ho):
         y = yo * step
@@ -58,4 +58,3 @@ def sepconv(im, kcol, krow, replicate, step):
                 start = hi + 1 if hi + 1 > lo else lo
                 if start < wo:
                     out[yo, start:wo] += kt * buf[w - 1]
-    return out

@@ -247,9 +247,11 @@ def _harris(im: Any, p: HarrisParams, kern: Any) -> tuple[RecordArray, np.ndarra
     if sep is not None and hasattr(kern, "harris_separable"):
         # the usual case (the default deriv is separable): one fused kernel, four passes
         kc, kr = (np.ascontiguousarray(v, dtype=np.float64) for v in sep)
-        C, ix2, iy2, ixy = kern.harris_separable(
+        C, ix2, iy2, ixy = (np.empty(planes.shape[:2]) for _ in range(4))
+        kern.harris_separable(
             np.ascontiguousarray(np.moveaxis(planes, 2, 0)), kc, kr,
-            np.ones(1) if g is None else np.ascontiguousarray(g), float(p.k), bool(p.harris))
+            np.ones(1) if g is None else np.ascontiguousarray(g), float(p.k), bool(p.harris),
+            C, ix2, iy2, ixy)
         return _select(kern, C, ix2, iy2, ixy, p), C
     ix2 = iy2 = ixy = None
     for q in range(planes.shape[2]):

@@ -51,11 +51,15 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
     if im.dtype not in _KERNEL_DTYPES:
         im = im.astype(np.float64)
     flag, step = int(bool(replicate)), int(step)
+
+    def one(plane: np.ndarray) -> np.ndarray:
+        out = np.zeros((-(-plane.shape[0] // step), -(-plane.shape[1] // step)))
+        kernel.sepconv(np.ascontiguousarray(plane), kcol, krow, flag, step, out)
+        return out
+
     if im.ndim == 2:
-        return kernel.sepconv(np.ascontiguousarray(im), kcol, krow, flag, step)
-    planes = [kernel.sepconv(np.ascontiguousarray(im[..., p]), kcol, krow, flag, step)
-              for p in range(im.shape[2])]
-    return np.stack(planes, axis=2)
+        return one(im)
+    return np.stack([one(im[..., p]) for p in range(im.shape[2])], axis=2)
 
 
 def conv2_separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray) -> np.ndarray:

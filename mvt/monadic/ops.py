@@ -149,7 +149,9 @@ def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
     if rgb.dtype not in (np.uint8, np.uint16, np.float64):
         rgb = rgb.astype(np.float64)
     # one pass over the interleaved pixels (mvt/_kernels/_mono.py)
-    return load("_mono").mono(np.ascontiguousarray(rgb), wr, wg, wb)
+    out = np.empty(rgb.shape[:2])
+    load("_mono").mono(np.ascontiguousarray(rgb), wr, wg, wb, out)
+    return out
 
 
 def inormhist(im: Any) -> np.ndarray:
@@ -199,16 +201,21 @@ def inormhist(im: Any) -> np.ndarray:
     """
     im = check_image(im, "inormhist", ndim=(2,))
     if im.dtype.kind in "ub" and im.dtype.itemsize <= 2:
-        # integer levels 0..max: a direct histogram, then a look-up table
-        levels = im.astype(np.intp) if im.dtype.kind == "b" else im
-        counts = np.bincount(levels.ravel(), minlength=1)
+        # integer levels: a direct histogram, then a look-up table (mvt/_kernels/_mono.py)
+        from .._kernels import load
+
+        kern = load("_mono")
+        levels = np.ascontiguousarray(im.view(np.uint8) if im.dtype.kind == "b" else im)
+        counts = kern.level_counts(levels, 256 if levels.dtype == np.uint8 else 65536)
         cdf = np.cumsum(counts)
         cdf_min = cdf[counts > 0][0]
         denom = cdf[-1] - cdf_min
         if denom == 0:
             return np.zeros(im.shape)
         lut = (cdf - cdf_min) * (255.0 / denom)
-        return lut[levels]
+        out = np.empty(im.shape)
+        kern.apply_lut(levels, lut, out)
+        return out
     x = np.asarray(im, dtype=np.float64)
     if np.any(np.isinf(x)):
         raise ValueError("inormhist: argument 'im' contains infinite values")
