@@ -225,12 +225,15 @@ def test_sobel_kernel_backends_agree(backend, shape):
     rng = np.random.default_rng(13)
     p = np.pad(rng.random(shape) * 255, 1)
     k, ref = load("_sobel", backend), load("_sobel", "python")
-    ih, iv = k.sobel_xy(p)
-    rih, riv = ref.sobel_xy(p)
+    ih, iv, rih, riv, mag, rmag = (np.full(shape, np.nan) for _ in range(6))
+    k.sobel_xy(p, ih, iv)
+    ref.sobel_xy(p, rih, riv)
     np.testing.assert_array_equal(ih, rih)
     np.testing.assert_array_equal(iv, riv)
-    np.testing.assert_array_equal(k.sobel_mag(p), ref.sobel_mag(p))
-    np.testing.assert_allclose(k.sobel_mag(p), np.hypot(ih, iv), rtol=1e-15)
+    k.sobel_mag(p, mag)
+    ref.sobel_mag(p, rmag)
+    np.testing.assert_array_equal(mag, rmag)
+    np.testing.assert_allclose(mag, np.hypot(ih, iv), rtol=1e-15)
     im = p[1:-1, 1:-1]
     np.testing.assert_allclose(ih, same(im, -SOBEL_X), atol=1e-10)     # conv2 with sh = -SOBEL_X
     np.testing.assert_allclose(iv, same(im, -SOBEL_X.T), atol=1e-10)
@@ -251,6 +254,8 @@ def test_laplace_kernel_backends_agree(backend, shape):
     from mvt._kernels import load
 
     p = np.pad(np.random.default_rng(15).random(shape) * 100, 1)
-    out = load("_laplace", backend).laplace(p)
-    np.testing.assert_array_equal(out, load("_laplace", "python").laplace(p))
+    out, ref = np.full(shape, np.nan), np.full(shape, np.nan)
+    load("_laplace", backend).laplace(p, out)
+    load("_laplace", "python").laplace(p, ref)
+    np.testing.assert_array_equal(out, ref)
     np.testing.assert_allclose(out, same(p[1:-1, 1:-1], mvt.klaplace()), atol=1e-12)

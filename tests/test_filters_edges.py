@@ -147,14 +147,20 @@ def test_icanny_errors():
         mvt.icanny(np.ones((5, 5)), 1, "high")
 
 
+def _nms(backend, gx, gy, mag):
+    out = np.zeros(mag.shape)
+    load("_canny", backend).nms(gx, gy, mag, out)
+    return out
+
+
 def test_nms_kernel_backends_agree(backend):
     rng = np.random.default_rng(11)
     im = rng.random((17, 23))
     im[5:12, 4:15] += 2
     gx, gy = canny._gradients(im, 1.0)
     mag = np.hypot(gx, gy)
-    out = load("_canny", backend).nms(gx, gy, mag)
-    ref = load("_canny", "python").nms(gx, gy, mag)
+    out = _nms(backend, gx, gy, mag)
+    ref = _nms("python", gx, gy, mag)
     np.testing.assert_array_equal(out, ref)
     # the kernel keeps only values of mag, never touches the frame, never writes its inputs
     kept = out > 0
@@ -167,14 +173,14 @@ def test_nms_kernel_hand_case(backend):
     # a horizontal gradient ridge: mag peaks at column 2 in every row
     mag = np.tile(np.array([0.0, 1, 3, 1, 0]), (4, 1))
     gx, gy = np.ones_like(mag), np.zeros_like(mag)
-    out = load("_canny", backend).nms(gx, gy, mag)
+    out = _nms(backend, gx, gy, mag)
     expected = np.zeros_like(mag)
     expected[1:3, 2] = 3
     np.testing.assert_array_equal(out, expected)
     # a plateau of two equal maxima keeps exactly one: the first, whose neighbour down the
     # gradient (to the left here) is smaller; the second is not greater than the first
     mag = np.tile(np.array([0.0, 1, 3, 3, 1, 0]), (3, 1))
-    out = load("_canny", backend).nms(np.ones_like(mag), np.zeros_like(mag), mag)
+    out = _nms(backend, np.ones_like(mag), np.zeros_like(mag), mag)
     np.testing.assert_array_equal(np.flatnonzero(out[1]), [2])
 
 

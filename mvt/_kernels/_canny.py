@@ -9,9 +9,10 @@ stay 0.
 import numpy as np
 
 
-#pythran export nms(float64[:,:] order(C), float64[:,:] order(C), float64[:,:] order(C))
-def nms(gx, gy, mag):
-    """Keep ``mag`` where it is a maximum along the gradient direction, else 0.
+#pythran export nms(float64[:,:] order(C), float64[:,:] order(C), float64[:,:] order(C), float64[:,:] order(C))  # noqa: E501
+def nms(gx, gy, mag, out):
+    """out = ``mag`` where it is a maximum along the gradient direction (``out`` holds zeros on
+    entry: NumPy's, on huge pages).
 
     The two neighbours one pixel away along ``(gx, gy)`` (x along columns, y down rows) are
     linearly interpolated between the two nearest of the 8 neighbours. A pixel is kept when
@@ -19,7 +20,6 @@ def nms(gx, gy, mag):
     two-pixel plateau gives one edge pixel, not two.
     """
     h, w = mag.shape
-    out = np.zeros((h, w))
     for r in range(1, h - 1):
         for c in range(1, w - 1):
             m = mag[r, c]
@@ -41,7 +41,6 @@ def nms(gx, gy, mag):
                 down = (1.0 - t) * mag[r - sy, c] + t * mag[r - sy, c - sx]
             if m >= up and m > down:
                 out[r, c] = m
-    return out
 
 
 #pythran export hysteresis(float64[:,:] order(C), float64, float64)

@@ -5,7 +5,8 @@ The wrapper passes one plane zero-padded by one pixel on every side, a C-contigu
 """
 
 
-#pythran export laplace(float64[:,:] order(C))
-def laplace(p):
-    """``conv2(im, [[0, -1, 0], [-1, 4, -1], [0, -1, 0]], 'same')`` of the unpadded image."""
-    return (4.0 * p[1:-1, 1:-1] - p[:-2, 1:-1] - p[2:, 1:-1]) - p[1:-1, :-2] - p[1:-1, 2:]
+#pythran export laplace(float64[:,:] order(C), float64[:,:] order(C))
+def laplace(p, out):
+    """out = ``conv2(im, [[0, -1, 0], [-1, 4, -1], [0, -1, 0]], 'same')`` of the unpadded image
+    (``out``: ``(H, W)`` float64 from the wrapper)."""
+    out[:] = (4.0 * p[1:-1, 1:-1] - p[:-2, 1:-1] - p[2:, 1:-1]) - p[1:-1, :-2] - p[1:-1, 2:]

@@ -164,7 +164,8 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     mag = gx * gx
     mag += gy * gy
     np.sqrt(mag, out=mag)
-    e = kernel.nms(np.ascontiguousarray(gx), np.ascontiguousarray(gy), np.ascontiguousarray(mag))
+    e = np.zeros(mag.shape)
+    kernel.nms(np.ascontiguousarray(gx), np.ascontiguousarray(gy), np.ascontiguousarray(mag), e)
     emax = e.max()
     if emax <= 0:
         return np.zeros(im.shape)

@@ -150,13 +150,16 @@ def ilaplace(im: Any) -> np.ndarray:
     kernel = load("_laplace")
     h, w = im.shape[:2]
     padded = np.zeros((h + 2, w + 2))
+    plane = np.empty((h, w))
     if im.ndim == 2:
         padded[1:-1, 1:-1] = im
-        return kernel.laplace(padded)
+        kernel.laplace(padded, plane)
+        return plane
     out = np.empty(im.shape)
     for p in range(im.shape[2]):
         padded[1:-1, 1:-1] = im[..., p]
-        out[..., p] = kernel.laplace(padded)
+        kernel.laplace(padded, plane)
+        out[..., p] = plane
     return out
 
 
@@ -241,8 +244,12 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
         padded = np.zeros((im.shape[0] + 2, im.shape[1] + 2))
         padded[1:-1, 1:-1] = im
         if not gradients:
-            return kernel.sobel_mag(padded)
-        return SobelGradients(*kernel.sobel_xy(padded))
+            mag = np.empty(im.shape)
+            kernel.sobel_mag(padded, mag)
+            return mag
+        ih, iv = np.empty(im.shape), np.empty(im.shape)
+        kernel.sobel_xy(padded, ih, iv)
+        return SobelGradients(ih, iv)
     if isinstance(Dx, (str, bytes)):
         raise TypeError(f"isobel: argument 'Dx' must be a 2-D kernel, got {describe(Dx)}")
     k = np.asarray(Dx)
