@@ -83,3 +83,14 @@ def test_separable_dtypes_and_planes(backend, dtype):
     np.testing.assert_array_equal(im, before)                 # the input is never written
     for p in range(3):
         np.testing.assert_allclose(out[..., p], conv2(im[..., p], np.outer(kc, kr)), atol=1e-12)
+
+
+def test_separable_weights_float32_pixels_in_double_precision(backend):
+    # float32 pixels times float64 weights: products and sums in float64, as for float64 pixels
+    # (the compiled kernel once multiplied in float32, 4e-8 away)
+    im = np.random.default_rng(4).random((9, 11)).astype(np.float32)
+    kc, kr = np.array([0.1, 0.3, 0.2, 0.4]), np.array([0.7, 0.05, 0.25])
+    for step in (1, 2):
+        np.testing.assert_array_equal(separable(im, kc, kr, step=step, backend=backend),
+                                      separable(im.astype(np.float64), kc, kr, step=step,
+                                                backend=backend))

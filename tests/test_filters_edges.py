@@ -147,41 +147,71 @@ def test_icanny_errors():
         mvt.icanny(np.ones((5, 5)), 1, "high")
 
 
-def _nms(backend, gx, gy, mag):
-    out = np.zeros(mag.shape)
-    load("_canny", backend).nms(gx, gy, mag, out)
-    return out
+def _edges(backend, im, sigma):
+    out = np.zeros(im.shape)
+    smooth, diff = canny._factors(sigma)
+    best = load("_canny", backend).edges(np.ascontiguousarray(im), smooth, diff, out)
+    return out, best
 
 
-def test_nms_kernel_backends_agree(backend):
+def _reference_edges(im, sigma):
+    gx, gy = canny._gradients(im, sigma)
+    return canny._nms(gx, gy, np.sqrt(gx * gx + gy * gy))
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.float64])
+def test_edges_kernel_matches_numpy_reference(backend, dtype, camera):
     rng = np.random.default_rng(11)
-    im = rng.random((17, 23))
-    im[5:12, 4:15] += 2
-    gx, gy = canny._gradients(im, 1.0)
-    mag = np.hypot(gx, gy)
-    out = _nms(backend, gx, gy, mag)
-    ref = _nms("python", gx, gy, mag)
-    np.testing.assert_array_equal(out, ref)
-    # the kernel keeps only values of mag, never touches the frame, never writes its inputs
-    kept = out > 0
-    np.testing.assert_array_equal(out[kept], mag[kept])
-    assert not out[0].any() and not out[-1].any() and not out[:, 0].any() and not out[:, -1].any()
-    np.testing.assert_array_equal(mag, np.hypot(gx, gy))
+    images = [camera[200:260, 100:171], rng.random((17, 23)) * 200, np.zeros((6, 7)),
+              camera[:3, :4], camera[:1, :1], camera[:2, :9], camera[:9, :2]]
+    for im in images:
+        im = im.astype(dtype)
+        for sigma in (0.5, 1.0, 1.7):
+            out, best = _edges(backend, im, sigma)
+            # the gradients, the magnitude and the suppression equal the NumPy steps, bit for bit
+            np.testing.assert_array_equal(out, _reference_edges(im, sigma))
+            assert best == out.max()
+            assert not out[0].any() and not out[-1].any()
+            assert not out[:, 0].any() and not out[:, -1].any()
 
 
-def test_nms_kernel_hand_case(backend):
+def test_edges_kernel_sums_in_double_precision(backend):
+    # float32 pixels are widened before they are weighted: the same result as float64 pixels
+    im = np.random.default_rng(3).random((30, 41)).astype(np.float32)
+    np.testing.assert_array_equal(_edges(backend, im, 1.0)[0],
+                                  _edges(backend, im.astype(np.float64), 1.0)[0])
+
+
+def test_nms_hand_case():
     # a horizontal gradient ridge: mag peaks at column 2 in every row
     mag = np.tile(np.array([0.0, 1, 3, 1, 0]), (4, 1))
-    gx, gy = np.ones_like(mag), np.zeros_like(mag)
-    out = _nms(backend, gx, gy, mag)
+    out = canny._nms(np.ones_like(mag), np.zeros_like(mag), mag)
     expected = np.zeros_like(mag)
     expected[1:3, 2] = 3
     np.testing.assert_array_equal(out, expected)
     # a plateau of two equal maxima keeps exactly one: the first, whose neighbour down the
     # gradient (to the left here) is smaller; the second is not greater than the first
     mag = np.tile(np.array([0.0, 1, 3, 3, 1, 0]), (3, 1))
-    out = _nms(backend, np.ones_like(mag), np.zeros_like(mag), mag)
+    out = canny._nms(np.ones_like(mag), np.zeros_like(mag), mag)
     np.testing.assert_array_equal(np.flatnonzero(out[1]), [2])
+    # a diagonal gradient: the neighbours are the diagonal ones, (r+sy, c+sx) and (r-sy, c-sx),
+    # whatever the pixels beside are
+    def centre(gx, gy, mag):
+        return canny._nms(np.full((3, 3), float(gx)), np.full((3, 3), float(gy)), mag)[1, 1]
+
+    mag = np.array([[0.5, 5, 0], [5, 1, 5], [0, 5, 0.5]])
+    assert centre(1, 1, mag) == 1.0 and centre(-1, -1, mag) == 1.0
+    mag[2, 2] = 1.5
+    assert centre(1, 1, mag) == 0.0 and centre(-1, -1, mag) == 0.0
+    assert centre(1, -1, mag) == 1.0 and centre(-1, 1, mag) == 1.0    # (r-1, c+1), (r+1, c-1)
+    mag[2, 0] = 1.5
+    assert centre(-1, 1, mag) == 0.0
+    # interpolation: gradient (2, 1), up-neighbour (1 - 1/2) mag[r, c+1] + 1/2 mag[r+1, c+1]
+    mag = np.zeros((3, 3))
+    mag[1, 1], mag[1, 2], mag[2, 2] = 1.0, 0.5, 1.5           # up = 0.25 + 0.75 = 1.0: kept
+    assert canny._nms(np.full((3, 3), 2.0), np.ones((3, 3)), mag)[1, 1] == 1.0
+    mag[2, 2] = 1.5 + 1e-9                                    # up > 1: suppressed
+    assert canny._nms(np.full((3, 3), 2.0), np.ones((3, 3)), mag)[1, 1] == 0.0
 
 
 def test_gaussian_derivative_units():
@@ -246,10 +276,11 @@ def test_zcross_errors():
 def test_hysteresis_kernel_matches_label_reference(backend):
     rng = np.random.default_rng(12)
     for shape in [(1, 1), (3, 1), (9, 13), (40, 37)]:
-        e = rng.random(shape) ** 3
-        e[rng.random(shape) < 0.3] = 0
+        raw = 7.5 * rng.random(shape) ** 3
+        raw[rng.random(shape) < 0.3] = 0
+        emax = raw.max()
+        e = raw / emax
         for th1, th0 in [(0.5, 0.1), (0.3, 0.3), (0.9, 0.0), (1.0, 0.05)]:
-            out = load("_canny", backend).hysteresis(e, th1, th0)
-            assert out.dtype == np.uint8
-            np.testing.assert_array_equal(out.astype(bool), canny._hysteresis(e, th1, th0))
-            np.testing.assert_array_equal(out, load("_canny", "python").hysteresis(e, th1, th0))
+            out = raw.copy()
+            load("_canny", backend).hysteresis(out, emax, th1, th0)   # in place
+            np.testing.assert_array_equal(out, np.where(canny._hysteresis(e, th1, th0), e, 0.0))

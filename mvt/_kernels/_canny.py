@@ -1,64 +1,167 @@
-"""Canny non-maximum suppression along the gradient direction, and hysteresis
-(mvt.filters.canny.icanny).
+"""Canny edges (mvt.filters.canny.icanny): the smoothed gradients, their magnitude and the
+non-maximum suppression along the gradient direction in one pass over the image (``edges``),
+then hysteresis in place (``hysteresis``). The NumPy reference functions of
+mvt/filters/canny.py give the same numbers, bit for bit.
 
-The wrapper passes C-contiguous float64 arrays of one shape (H, W) with H, W >= 1. In ``nms``
-the outermost rows and columns are never examined (they have no neighbour on one side) and
-stay 0.
+``edges`` keeps three rows of the gradients and of their magnitude: no image-sized
+intermediate. The wrapper passes a C-contiguous image with H, W >= 1, the two 1-D factors
+``ks`` (smoothing) and ``kd`` (difference) of one odd length, and ``out``, float64 zeros of the
+image's shape allocated by NumPy (huge pages).
 """
 
 import numpy as np
 
 
-#pythran export nms(float64[:,:] order(C), float64[:,:] order(C), float64[:,:] order(C), float64[:,:] order(C))  # noqa: E501
-def nms(gx, gy, mag, out):
-    """out = ``mag`` where it is a maximum along the gradient direction (``out`` holds zeros on
-    entry: NumPy's, on huge pages).
+#pythran export edges(uint8[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
+#pythran export edges(uint16[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
+#pythran export edges(float32[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
+#pythran export edges(float64[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
+def edges(im, ks, kd, out):
+    """out = the gradient magnitude where it is a maximum along the gradient direction, 0
+    elsewhere; returns the largest value of ``out``.
 
-    The two neighbours one pixel away along ``(gx, gy)`` (x along columns, y down rows) are
-    linearly interpolated between the two nearest of the 8 neighbours. A pixel is kept when
-    ``mag > 0``, ``mag >= the neighbour up the gradient`` and ``mag > the one down it``, so a
-    two-pixel plateau gives one edge pixel, not two.
+    The gradients are ``gx = kd along the rows of ks down the columns`` and
+    ``gy = ks along the rows of kd down the columns``, true convolutions with the image border
+    replicated, summed tap by tap in the order of ``_sepconv.sepconv``. The two neighbours one
+    pixel away along ``(gx, gy)`` (x along columns, y down rows) are linearly interpolated
+    between the two nearest of the 8 neighbours. A pixel is kept when ``mag > 0``,
+    ``mag >= the neighbour up the gradient`` and ``mag > the one down it``, so a two-pixel
+    plateau gives one edge pixel, not two. The outermost rows and columns stay 0.
     """
-    h, w = mag.shape
-    for r in range(1, h - 1):
+    h, w = im.shape
+    n = ks.shape[0]
+    r = max(n // 2, 0)
+    cs = np.zeros(w + 2 * r)          # ks down the columns, border-replicated along the row
+    cd = np.zeros(w + 2 * r)          # kd down the columns
+    gx = np.zeros((3, w))             # rows y - 2, y - 1, y of the gradients, by y % 3
+    gy = np.zeros((3, w))
+    mg = np.zeros((3, w))
+    # the largest kept value of each column (a max-reduction into one scalar would keep the
+    # loop from vectorising)
+    best = np.zeros(w)
+    for y in range(h + 1):
+        if y < h:
+            j = y % 3
+            # Three taps per pass over the row (the sums are added in the same order as one
+            # tap at a time), so that the partial sums are loaded and stored a third as often.
+            for x in range(w):
+                cs[x + r] = 0.0
+                cd[x + r] = 0.0
+            for t in range(0, n, 3):
+                if t + 3 <= n:
+                    y0 = min(max(y + r - t, 0), h - 1)
+                    y1 = min(max(y + r - t - 1, 0), h - 1)
+                    y2 = min(max(y + r - t - 2, 0), h - 1)
+                    a0, a1, a2 = ks[t], ks[t + 1], ks[t + 2]
+                    b0, b1, b2 = kd[t], kd[t + 1], kd[t + 2]
+                    for x in range(w):
+                        v0 = float(im[y0, x])
+                        v1 = float(im[y1, x])
+                        v2 = float(im[y2, x])
+                        cs[x + r] = ((cs[x + r] + a0 * v0) + a1 * v1) + a2 * v2
+                        cd[x + r] = ((cd[x + r] + b0 * v0) + b1 * v1) + b2 * v2
+                else:
+                    for tt in range(t, n):
+                        yy = min(max(y + r - tt, 0), h - 1)
+                        a = ks[tt]
+                        b = kd[tt]
+                        for x in range(w):
+                            v = float(im[yy, x])
+                            cs[x + r] += a * v
+                            cd[x + r] += b * v
+            for x in range(r):   # replicate the border
+                cs[x] = cs[r]
+                cd[x] = cd[r]
+                cs[w + r + x] = cs[w + r - 1]
+                cd[w + r + x] = cd[w + r - 1]
+            for x in range(w):
+                gx[j, x] = 0.0
+                gy[j, x] = 0.0
+            for t in range(0, n, 3):
+                if t + 3 <= n:
+                    o = max(2 * r - t, 2)
+                    a0, a1, a2 = ks[t], ks[t + 1], ks[t + 2]
+                    b0, b1, b2 = kd[t], kd[t + 1], kd[t + 2]
+                    for x in range(w):
+                        q = x + o
+                        gx[j, x] = ((gx[j, x] + b0 * cs[q]) + b1 * cs[q - 1]) + b2 * cs[q - 2]
+                        gy[j, x] = ((gy[j, x] + a0 * cd[q]) + a1 * cd[q - 1]) + a2 * cd[q - 2]
+                else:
+                    for tt in range(t, n):
+                        o = max(2 * r - tt, 0)
+                        a = ks[tt]
+                        b = kd[tt]
+                        for x in range(w):
+                            gx[j, x] += b * cs[x + o]
+                            gy[j, x] += a * cd[x + o]
+            for x in range(w):
+                mg[j, x] = np.sqrt(gx[j, x] * gx[j, x] + gy[j, x] * gy[j, x])
+        yc = max(y - 1, 0)            # max: an index pythran knows is >= 0 (the loop vectorises)
+        if yc < 1 or yc > h - 2:
+            continue
+        ju = (yc + 2) % 3
+        jc = yc % 3
+        jl = (yc + 1) % 3
         for c in range(1, w - 1):
-            m = mag[r, c]
-            if m <= 0.0:
-                continue
-            dx = gx[r, c]
-            dy = gy[r, c]
-            sx = 1 if dx >= 0.0 else -1
-            sy = 1 if dy >= 0.0 else -1
+            m = mg[jc, c]
+            dx = gx[jc, c]
+            dy = gy[jc, c]
+            u0 = mg[ju, c - 1]
+            u1 = mg[ju, c]
+            u2 = mg[ju, c + 1]
+            c0 = mg[jc, c - 1]
+            c2 = mg[jc, c + 1]
+            l0 = mg[jl, c - 1]
+            l1 = mg[jl, c]
+            l2 = mg[jl, c + 1]
             ax = abs(dx)
             ay = abs(dy)
-            if ax >= ay:
-                t = ay / ax
-                up = (1.0 - t) * mag[r, c + sx] + t * mag[r + sy, c + sx]
-                down = (1.0 - t) * mag[r, c - sx] + t * mag[r - sy, c - sx]
-            else:
-                t = ax / ay
-                up = (1.0 - t) * mag[r + sy, c] + t * mag[r + sy, c + sx]
-                down = (1.0 - t) * mag[r - sy, c] + t * mag[r - sy, c - sx]
-            if m >= up and m > down:
-                out[r, c] = m
+            # The neighbours up the gradient (sx, sy) and down it (-sx, -sy), chosen by
+            # multiplying with flags of 0.0 or 1.0 (exact for finite values): a conditional
+            # expression here makes pythran load inside the branches, which stops gcc.
+            fr = 1.0 * (dx >= 0.0)    # sx = +1
+            nr = 1.0 - fr
+            fd = 1.0 * (dy >= 0.0)    # sy = +1
+            nd = 1.0 - fd
+            fh = 1.0 * (ax >= ay)     # nearer the x axis: interpolate along the column
+            nh = 1.0 - fh
+            au = fh * (fr * c2 + nr * c0) + nh * (fd * l1 + nd * u1)
+            ad = fh * (fr * c0 + nr * c2) + nh * (fd * u1 + nd * l1)
+            du = fd * (fr * l2 + nr * l0) + nd * (fr * u2 + nr * u0)
+            dd = fd * (fr * u0 + nr * u2) + nd * (fr * l0 + nr * l2)
+            # t = ay / ax or ax / ay; a pixel with max(ax, ay) < 1e-200 has mag 0 (ax**2 and
+            # ay**2 underflow) and is not kept, whatever t is
+            t = min(ax, ay) / max(ax, ay, 1e-200)
+            up = (1.0 - t) * au + t * du
+            dn = (1.0 - t) * ad + t * dd
+            keep = (m > 0.0) & (m >= up) & (m > dn)   # &, not and: no branch
+            v = m if keep else 0.0
+            out[yc, c] = v
+            best[c] = max(best[c], v)
+    return np.max(best)
 
 
-#pythran export hysteresis(float64[:,:] order(C), float64, float64)
-def hysteresis(e, th1, th0):
-    """1 where a pixel is 8-connected to a seed (``e >= th1``) through pixels with ``e > th0``
-    (seeds included), else 0 (uint8).
+#pythran export hysteresis(float64[:,:] order(C), float64, float64, float64)
+def hysteresis(e, emax, th1, th0):
+    """In place: ``e / emax`` where the pixel is 8-connected to a seed (``e / emax >= th1``)
+    through pixels with ``e / emax > th0`` (seeds included), else 0. ``e >= 0``, ``emax > 0``,
+    ``th1 > 0``.
 
-    A depth-first flood fill from every seed. Each pixel is marked before it is pushed, so the
-    stack never holds more than H*W entries.
+    A depth-first flood fill from every seed. An accepted pixel is marked by storing its
+    normalised value negated (so it is never pushed twice and needs no mask image), and a last
+    pass makes the marked values positive and the rest 0.
     """
     h, w = e.shape
-    out = np.zeros((h, w), dtype=np.uint8)
-    stack = np.zeros(h * w, dtype=np.int64)
+    stack = np.empty(h * w, dtype=np.int64)   # only the used part is touched
+    # below lo, v / emax < th1 surely: a test that is nearly always true and so well predicted
+    # (v > 0, the first test one might write, is true at random for a third of the pixels)
+    lo = th1 * emax * (1.0 - 1e-9)
     for r in range(h):
         for c in range(w):
-            if out[r, c] != 0 or e[r, c] < th1:
+            v = e[r, c]
+            if v < lo or v / emax < th1:
                 continue
-            out[r, c] = 1
+            e[r, c] = -(v / emax)
             stack[0] = r * w + c
             n = 1
             while n > 0:
@@ -67,8 +170,12 @@ def hysteresis(e, th1, th0):
                 pc = stack[n] % w
                 for rr in range(max(pr - 1, 0), min(pr + 2, h)):
                     for cc in range(max(pc - 1, 0), min(pc + 2, w)):
-                        if out[rr, cc] == 0 and (e[rr, cc] > th0 or e[rr, cc] >= th1):
-                            out[rr, cc] = 1
+                        q = e[rr, cc] / emax
+                        if q > 0.0 and (q > th0 or q >= th1):
+                            e[rr, cc] = -q
                             stack[n] = rr * w + cc
                             n += 1
-    return out
+    for r in range(h):
+        for c in range(w):
+            v = e[r, c]
+            e[r, c] = -v if v < 0.0 else 0.0

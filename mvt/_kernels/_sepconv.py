@@ -39,7 +39,10 @@ def sepconv(im, kcol, krow, replicate, step, out):
                 if replicate == 0:
                     continue
                 yy = 0 if yy < 0 else h - 1
-            buf[:] += kcol[t] * im[yy, :]
+            yy = max(yy, 0)       # known >= 0: the loop vectorises
+            k = kcol[t]
+            for x in range(w):    # float(): float32 pixels are weighted in double precision
+                buf[x] += k * float(im[yy, x])
         for t in range(nr):
             d = rr - t
             kt = krow[t]

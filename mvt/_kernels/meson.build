@@ -26,9 +26,15 @@ kernels = [
 # load() imports the widest build that _cpu says the processor runs, so a wheel still runs on
 # every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so all builds (and the
 # plain Python) round alike.
-simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank']
-avx512_kernels = ['_sepconv', '_morph', '_harris', '_rank']
+simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny']
+avx512_kernels = ['_sepconv', '_morph', '_harris', '_rank', '_canny']
 simd_builds = {}
+# No errno from sqrt: without it gcc guards each square root with a branch, which keeps the
+# loop scalar (the results are the same).
+kernel_args = []
+if use_pythran
+  kernel_args = meson.get_compiler('cpp').get_supported_arguments(['-fno-math-errno'])
+endif
 if use_pythran and host_machine.cpu_family() == 'x86_64'
   cxx = meson.get_compiler('cpp')
   if cxx.has_argument('-mavx2') and cxx.has_argument('-ffp-contract=off')
@@ -49,8 +55,8 @@ foreach k : kernels
   if use_pythran
     cpp = custom_target(k + '_cpp', input: k + '.py', output: k + '.cpp',
                         command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
-    py.extension_module(k, cpp, dependencies: pythran_dep, override_options: ['optimization=3'],
-                        install: true, subdir: 'mvt/_kernels')
+    py.extension_module(k, cpp, dependencies: pythran_dep, cpp_args: kernel_args,
+                        override_options: ['optimization=3'], install: true, subdir: 'mvt/_kernels')
     foreach level, args : simd_builds
       if simd_kernels.contains(k) and (level == 'avx2' or avx512_kernels.contains(k))
         # pythran names the module after its output file: PyInit_NAME_avx2
@@ -58,7 +64,7 @@ foreach k : kernels
                                  output: k + '_' + level + '.cpp',
                                  command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
         py.extension_module(k + '_' + level, simd_cpp, dependencies: pythran_dep,
-                            cpp_args: args, override_options: ['optimization=3'],
+                            cpp_args: kernel_args + args, override_options: ['optimization=3'],
                             install: true, subdir: 'mvt/_kernels')
       endif
     endforeach

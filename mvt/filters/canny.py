@@ -35,32 +35,68 @@ def _gauss1d(sigma: float) -> np.ndarray:
     return g / g.sum()
 
 
+def _factors(sigma: float) -> tuple[np.ndarray, np.ndarray]:
+    """The 1-D factors (smoothing, difference) of the gradient filters: the Gaussian convolved
+    with the Sobel smoothing ``[1, 2, 1] / 4`` and with the difference ``[1, 0, -1] / 2``."""
+    g = _gauss1d(sigma)
+    return np.convolve(g, [0.25, 0.5, 0.25]), np.convolve(g, [0.5, 0.0, -0.5])
+
+
 def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
     """Gradients ``(gx, gy)`` of a 2-D image smoothed with a Gaussian of ``sigma``, float64.
 
-    The smoothed image is differentiated with the Sobel kernels divided by 8, so a ramp of slope
-    1 gives exactly 1 (grey levels per pixel). Both steps are one separable filter; the
-    replicated border is that of the image (for the smoothed image, the difference is confined to
-    the outermost ``w + 1`` pixels). ``gx`` is positive where intensity increases to
-    the right, ``gy`` where it increases downward. Outside the image the border pixel is
-    replicated, so the image edge itself is not an edge. Arguments are not checked (internal
-    helper of :func:`icanny`).
+    The NumPy reference of the first step of the kernel ``_canny.edges``. The smoothed image is
+    differentiated with the Sobel kernels divided by 8, so a ramp of slope 1 gives exactly 1
+    (grey levels per pixel). Both steps are one separable filter; the replicated border is that
+    of the image (for the smoothed image, the difference is confined to the outermost
+    ``w + 1`` pixels). ``gx`` is positive where intensity increases to the right, ``gy`` where
+    it increases downward. Outside the image the border pixel is replicated, so the image edge
+    itself is not an edge. Arguments are not checked (internal helper).
     """
-    g = _gauss1d(sigma)
-    # Gaussian then Sobel/8, as one separable filter per gradient: the 1-D factors are the
-    # Gaussian convolved with the Sobel smoothing [1, 2, 1]/4 and difference [1, 0, -1]/2
-    smooth = np.convolve(g, [0.25, 0.5, 0.25])
-    diff = np.convolve(g, [0.5, 0.0, -0.5])
+    smooth, diff = _factors(sigma)
     gx = separable(im, smooth, diff, replicate=True)
     gy = separable(im, diff, smooth, replicate=True)
     return gx, gy
 
 
+def _nms(gx: np.ndarray, gy: np.ndarray, mag: np.ndarray) -> np.ndarray:
+    """Non-maximum suppression along the gradient direction: ``mag`` where it is kept, else 0.
+
+    The NumPy reference of the second step of ``_canny.edges`` (same arithmetic, same
+    results). The two neighbours one pixel away along ``(gx, gy)`` (x along columns, y down
+    rows) are linearly interpolated between the two nearest of the 8 neighbours. A pixel is
+    kept when ``mag > 0``, ``mag >= the neighbour up the gradient`` and ``mag > the one down
+    it``, so a two-pixel plateau gives one edge pixel, not two. The outermost rows and columns
+    are 0.
+    """
+    h, w = mag.shape
+    out = np.zeros_like(mag)
+    if h < 3 or w < 3:
+        return out
+    inner = (slice(1, -1), slice(1, -1))
+    m, dx, dy = mag[inner], gx[inner], gy[inner]
+    ax, ay = np.abs(dx), np.abs(dy)
+    sx = np.where(dx >= 0, 1, -1)
+    sy = np.where(dy >= 0, 1, -1)
+    rows, cols = np.mgrid[1:h - 1, 1:w - 1]
+
+    def at(dr: np.ndarray | int, dc: np.ndarray | int) -> np.ndarray:
+        return mag[rows + dr, cols + dc]
+
+    # t = ay / ax or ax / ay; where both are below 1e-200, mag is 0 and nothing is kept
+    t = np.minimum(ax, ay) / np.maximum(np.maximum(ax, ay), 1e-200)
+    hor = ax >= ay
+    up = (1.0 - t) * np.where(hor, at(0, sx), at(sy, 0)) + t * at(sy, sx)
+    down = (1.0 - t) * np.where(hor, at(0, -sx), at(-sy, 0)) + t * at(-sy, -sx)
+    out[inner] = np.where((m > 0) & (m >= up) & (m > down), m, 0.0)
+    return out
+
+
 def _hysteresis(e: np.ndarray, th1: float, th0: float) -> np.ndarray:
     """Pixels of ``e`` 8-connected through ``e > th0`` to a seed ``e >= th1`` (boolean).
 
-    The NumPy reference (connected components with ``scipy.ndimage.label``); icanny uses the
-    flood-fill kernel ``_canny.hysteresis``, which visits only the edge pixels.
+    The NumPy reference (connected components with ``scipy.ndimage.label``) of the kernel
+    ``_canny.hysteresis``, a flood fill that visits only the edge pixels.
     """
     seeds = e >= th1
     candidates = (e > th0) | seeds
@@ -69,6 +105,9 @@ def _hysteresis(e: np.ndarray, th1: float, th0: float) -> np.ndarray:
     keep[labels[seeds]] = True
     keep[0] = False
     return keep[labels]
+
+
+_KERNEL_DTYPES = (np.uint8, np.uint16, np.float32, np.float64)
 
 
 def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.ndarray:
@@ -117,7 +156,9 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     2. Non-maximum suppression along the gradient direction: a pixel is kept when its magnitude
        ``sqrt(gx**2 + gy**2)`` is not smaller than the magnitude one pixel up the gradient and
        larger than the one down it, both linearly interpolated between neighbours; this thins
-       edges to one pixel (compiled kernel ``mvt/_kernels/_canny.py``).
+       edges to one pixel. Steps 1 and 2 are one pass over the image in the compiled kernel
+       ``mvt/_kernels/_canny.py``, which keeps three rows of gradients (no image-sized
+       intermediate).
     3. Normalisation by the largest kept magnitude, then hysteresis with 8-connectivity (a flood
        fill from the seeds, in the same kernel module).
 
@@ -160,17 +201,17 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     from .._kernels import load
 
     kernel = load("_canny")
-    gx, gy = _gradients(im, sigma)
-    mag = gx * gx
-    mag += gy * gy
-    np.sqrt(mag, out=mag)
-    e = np.zeros(mag.shape)
-    kernel.nms(np.ascontiguousarray(gx), np.ascontiguousarray(gy), np.ascontiguousarray(mag), e)
-    emax = e.max()
+    if im.dtype == np.bool_:
+        im = im.view(np.uint8)
+    elif im.dtype not in _KERNEL_DTYPES:
+        im = im.astype(np.float64)
+    smooth, diff = _factors(sigma)
+    e = np.zeros(im.shape)
+    emax = kernel.edges(np.ascontiguousarray(im), smooth, diff, e)
     if emax <= 0:
-        return np.zeros(im.shape)
-    e /= emax
-    if th1 == 0:
         return e
-    e[kernel.hysteresis(e, th1, th0) == 0] = 0.0
+    if th1 == 0:
+        e /= emax
+    else:
+        kernel.hysteresis(e, emax, th1, th0)
     return e
