@@ -194,6 +194,19 @@ def test_ipyramid_levels_are_smooth_then_decimate():
     assert mvt.ipyramid(np.ones((5, 1)))[-1].shape == (1, 1)
 
 
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.int16, bool])
+def test_ipyramid_of_any_dtype_equals_that_of_its_float64_copy(camera, dtype):
+    # the first level is made from the input as it is, the others from float64 levels
+    im = np.stack([camera[:40, :56], camera[100:140, 200:256]], axis=2) // 2
+    im = (im > 60) if dtype is bool else im.astype(dtype)
+    ref = mvt.ipyramid(im.astype(np.float64))
+    p = mvt.ipyramid(im)
+    assert len(p) == len(ref) == 7
+    for a, b in zip(p, ref, strict=True):
+        assert a.dtype == np.float64
+        np.testing.assert_array_equal(a, b)
+
+
 def test_ishrink_manual_example(camera):
     s = mvt.ishrink(camera, 2, 4)
     assert s.shape == (128, 128)

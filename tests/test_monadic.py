@@ -179,14 +179,15 @@ def test_istretch_range(a, newmax):
 def test_mono_kernel_backends_agree(backend, dtype):
     from mvt._kernels import load
 
-    rgb = np.random.default_rng(9).integers(0, 256, (5, 7, 3)).astype(dtype)
-    out, ref = np.empty((5, 7)), np.empty((5, 7))
-    load("_mono", backend).mono(rgb, 0.299, 0.587, 0.114, out)
-    load("_mono", "python").mono(rgb, 0.299, 0.587, 0.114, ref)
+    rgb = np.random.default_rng(9).integers(0, 256, (5, 37, 3)).astype(dtype)
+    out, ref = np.full((5, 37), np.nan), np.full((5, 37), np.nan)   # NaN: every pixel written
+    rows = rgb.reshape(5, -1)                                        # the kernel's (H, 3 W) view
+    load("_mono", backend).mono(rows, 0.299, 0.587, 0.114, out)
+    load("_mono", "python").mono(rows, 0.299, 0.587, 0.114, ref)
     np.testing.assert_array_equal(out, ref)
     x = rgb.astype(float)
-    np.testing.assert_allclose(out, 0.299 * x[..., 0] + 0.587 * x[..., 1] + 0.114 * x[..., 2],
-                               rtol=1e-15)
+    # the same products and the same order of additions as NumPy's expression: equal
+    np.testing.assert_array_equal(out, 0.299 * x[..., 0] + 0.587 * x[..., 1] + 0.114 * x[..., 2])
 
 
 @pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.bool_])

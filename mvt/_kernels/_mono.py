@@ -8,9 +8,9 @@ allocates a large array on huge pages, where an array allocated here costs a pag
 4 KiB (a fresh 2048x2048 float64 output: ~5.5 ms against ~14 ms).
 """
 
-#pythran export mono(uint8[:,:,:] order(C), float64, float64, float64, float64[:,:] order(C))
-#pythran export mono(uint16[:,:,:] order(C), float64, float64, float64, float64[:,:] order(C))
-#pythran export mono(float64[:,:,:] order(C), float64, float64, float64, float64[:,:] order(C))
+#pythran export mono(uint8[:,:] order(C), float64, float64, float64, float64[:,:] order(C))
+#pythran export mono(uint16[:,:] order(C), float64, float64, float64, float64[:,:] order(C))
+#pythran export mono(float64[:,:] order(C), float64, float64, float64, float64[:,:] order(C))
 #pythran export level_counts(uint8[:,:] order(C), int)
 #pythran export level_counts(uint16[:,:] order(C), int)
 #pythran export apply_lut(uint8[:,:] order(C), float64[:], float64[:,:] order(C))
@@ -19,10 +19,12 @@ import numpy as np
 
 
 def mono(rgb, wr, wg, wb, out):
-    """out = ``wr * R + wg * G + wb * B`` (in that order of additions)."""
+    """out = ``wr * R + wg * G + wb * B`` (in that order of additions); ``rgb`` is the
+    ``(H, W, 3)`` image seen as ``(H, 3 W)``: gcc vectorises the stride-3 loads of a row, not
+    those of the 3-D array."""
     for y in range(out.shape[0]):
         for x in range(out.shape[1]):
-            out[y, x] = wr * rgb[y, x, 0] + wg * rgb[y, x, 1] + wb * rgb[y, x, 2]
+            out[y, x] = wr * rgb[y, 3 * x] + wg * rgb[y, 3 * x + 1] + wb * rgb[y, 3 * x + 2]
 
 
 def level_counts(a, nbins):

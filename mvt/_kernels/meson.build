@@ -26,8 +26,8 @@ kernels = [
 # load() imports the widest build that _cpu says the processor runs, so a wheel still runs on
 # every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so all builds (and the
 # plain Python) round alike.
-simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny']
-avx512_kernels = ['_sepconv', '_morph', '_harris', '_rank', '_canny']
+simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny', '_mono']
+avx512_kernels = ['_sepconv', '_morph', '_harris', '_rank', '_canny', '_mono']
 simd_builds = {}
 # No errno from sqrt: without it gcc guards each square root with a branch, which keeps the
 # loop scalar (the results are the same).

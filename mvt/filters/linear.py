@@ -335,8 +335,12 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
         N = math.ceil(math.log2(max(im.shape[0], im.shape[1])))
     N = check_int(N, "ipyramid", "N", min=0)
     pyramid = [np.array(im, dtype=np.float64)]
+    # the first level from the input itself (the kernel reads uint8, uint16 and float32 as they
+    # are, exactly): a quarter or an eighth of the bytes of its float64 copy
+    source = im
     for _ in range(N):
-        pyramid.append(_subsample(pyramid[-1], sigma, 2))
+        pyramid.append(_subsample(source, sigma, 2))
+        source = pyramid[-1]
     return pyramid
 
 

@@ -150,7 +150,8 @@ def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
         rgb = rgb.astype(np.float64)
     # one pass over the interleaved pixels (mvt/_kernels/_mono.py)
     out = np.empty(rgb.shape[:2])
-    load("_mono").mono(np.ascontiguousarray(rgb), wr, wg, wb, out)
+    rows = np.ascontiguousarray(rgb).reshape(rgb.shape[0], -1)     # (H, 3 W), a view
+    load("_mono").mono(rows, wr, wg, wb, out)
     return out
 
 
