@@ -38,6 +38,8 @@ def zncc_normalise(num, tss, region, th, tw):
     zero-mean ``th x tw`` template with sum of squares ``tss`` (computed directly by
     :func:`zncc_search`, or by FFT elsewhere): each divided by ``sqrt(tss * var)``, the window's
     variance sum from running sums; -1 for windows with no variation."""
+    th = max(th, 0)    # known >= 0, so the offset loads below vectorise
+    tw = max(tw, 0)
     n = th * tw
     rh = region.shape[0]
     rw = region.shape[1]
@@ -61,9 +63,9 @@ def zncc_normalise(num, tss, region, th, tw):
             sq = s1[i + th, j + tw] - s1[i, j + tw] - s1[i + th, j] + s1[i, j]
             sqq = s2[i + th, j + tw] - s2[i, j + tw] - s2[i + th, j] + s2[i, j]
             var = sqq - sq * sq / n
-            # rounding can leave a tiny non-zero variance in a constant window
-            if tss <= 0.0 or var <= 1e-12 * sqq:
-                out[i, j] = -1.0
-            else:
-                out[i, j] = num[i, j] / np.sqrt(tss * var)
+            # rounding can leave a tiny non-zero variance in a constant window. Without a
+            # branch (so the loop vectorises): ok is 1.0 or 0.0, and the score
+            # num / sqrt(tss * var) where ok, else -1, exactly
+            ok = 1.0 * ((tss > 0.0) & (var > 1e-12 * sqq))
+            out[i, j] = ok * (num[i, j] / np.sqrt(ok * (tss * var) + (1.0 - ok))) - (1.0 - ok)
     return out
