@@ -22,11 +22,12 @@ def edges(im, ks, kd, out):
 
     The gradients are ``gx = kd along the rows of ks down the columns`` and
     ``gy = ks along the rows of kd down the columns``, true convolutions with the image border
-    replicated, summed tap by tap in the order of ``_sepconv.sepconv``. The two neighbours one
-    pixel away along ``(gx, gy)`` (x along columns, y down rows) are linearly interpolated
-    between the two nearest of the 8 neighbours. A pixel is kept when ``mag > 0``,
-    ``mag >= the neighbour up the gradient`` and ``mag > the one down it``, so a two-pixel
-    plateau gives one edge pixel, not two. The outermost rows and columns stay 0.
+    replicated; ``ks`` must be symmetric and ``kd`` antisymmetric (``kd[r] == 0``), and the sums
+    are made in the order of the NumPy reference ``mvt.filters.canny._gradients``. The two
+    neighbours one pixel away along ``(gx, gy)`` (x along columns, y down rows) are linearly
+    interpolated between the two nearest of the 8 neighbours. A pixel is kept when
+    ``mag > 0``, ``mag >= the neighbour up the gradient`` and ``mag > the one down it``, so a
+    two-pixel plateau gives one edge pixel, not two. The outermost rows and columns stay 0.
     """
     h, w = im.shape
     n = ks.shape[0]
@@ -42,58 +43,62 @@ def edges(im, ks, kd, out):
     for y in range(h + 1):
         if y < h:
             j = y % 3
-            # Three taps per pass over the row (the sums are added in the same order as one
-            # tap at a time), so that the partial sums are loaded and stored a third as often.
+            # The factors are symmetric (ks) and antisymmetric (kd) about their centre r: each
+            # pair of rows y + r - t, y - r + t is added (subtracted) once and weighted once.
+            # Two pairs per pass over the row, so that the partial sums are loaded and stored
+            # half as often. Order of the sums: the centre term, then t = 0, 1, ..., r - 1.
+            c0 = ks[r]
             for x in range(w):
-                cs[x + r] = 0.0
+                cs[x + r] = c0 * float(im[y, x])
                 cd[x + r] = 0.0
-            for t in range(0, n, 3):
-                if t + 3 <= n:
-                    y0 = min(max(y + r - t, 0), h - 1)
-                    y1 = min(max(y + r - t - 1, 0), h - 1)
-                    y2 = min(max(y + r - t - 2, 0), h - 1)
-                    a0, a1, a2 = ks[t], ks[t + 1], ks[t + 2]
-                    b0, b1, b2 = kd[t], kd[t + 1], kd[t + 2]
+            for t in range(0, r, 2):
+                ya = min(max(y + r - t, 0), h - 1)
+                yb = max(y - r + t, 0)
+                if t + 2 <= r:
+                    yc = min(max(y + r - t - 1, 0), h - 1)
+                    yd = max(y - r + t + 1, 0)
+                    a0, a1, b0, b1 = ks[t], ks[t + 1], kd[t], kd[t + 1]
                     for x in range(w):
-                        v0 = float(im[y0, x])
-                        v1 = float(im[y1, x])
-                        v2 = float(im[y2, x])
-                        cs[x + r] = ((cs[x + r] + a0 * v0) + a1 * v1) + a2 * v2
-                        cd[x + r] = ((cd[x + r] + b0 * v0) + b1 * v1) + b2 * v2
+                        pa = float(im[ya, x])
+                        pb = float(im[yb, x])
+                        pc = float(im[yc, x])
+                        pd = float(im[yd, x])
+                        cs[x + r] = (cs[x + r] + a0 * (pa + pb)) + a1 * (pc + pd)
+                        cd[x + r] = (cd[x + r] + b0 * (pa - pb)) + b1 * (pc - pd)
                 else:
-                    for tt in range(t, n):
-                        yy = min(max(y + r - tt, 0), h - 1)
-                        a = ks[tt]
-                        b = kd[tt]
-                        for x in range(w):
-                            v = float(im[yy, x])
-                            cs[x + r] += a * v
-                            cd[x + r] += b * v
+                    a0, b0 = ks[t], kd[t]
+                    for x in range(w):
+                        pa = float(im[ya, x])
+                        pb = float(im[yb, x])
+                        cs[x + r] += a0 * (pa + pb)
+                        cd[x + r] += b0 * (pa - pb)
             for x in range(r):   # replicate the border
                 cs[x] = cs[r]
                 cd[x] = cd[r]
                 cs[w + r + x] = cs[w + r - 1]
                 cd[w + r + x] = cd[w + r - 1]
+            # along the row: gx from cs with kd, gy from cd with ks, the same pairing
             for x in range(w):
                 gx[j, x] = 0.0
-                gy[j, x] = 0.0
-            for t in range(0, n, 3):
-                if t + 3 <= n:
-                    o = max(2 * r - t, 2)
-                    a0, a1, a2 = ks[t], ks[t + 1], ks[t + 2]
-                    b0, b1, b2 = kd[t], kd[t + 1], kd[t + 2]
+                gy[j, x] = c0 * cd[x + r]
+            for t in range(0, r, 2):
+                o = max(2 * r - t, 1)
+                if t + 2 <= r:
+                    a0, a1, b0, b1 = ks[t], ks[t + 1], kd[t], kd[t + 1]
                     for x in range(w):
                         q = x + o
-                        gx[j, x] = ((gx[j, x] + b0 * cs[q]) + b1 * cs[q - 1]) + b2 * cs[q - 2]
-                        gy[j, x] = ((gy[j, x] + a0 * cd[q]) + a1 * cd[q - 1]) + a2 * cd[q - 2]
+                        p = x + t
+                        gx[j, x] = ((gx[j, x] + b0 * (cs[q] - cs[p]))
+                                    + b1 * (cs[q - 1] - cs[p + 1]))
+                        gy[j, x] = ((gy[j, x] + a0 * (cd[q] + cd[p]))
+                                    + a1 * (cd[q - 1] + cd[p + 1]))
                 else:
-                    for tt in range(t, n):
-                        o = max(2 * r - tt, 0)
-                        a = ks[tt]
-                        b = kd[tt]
-                        for x in range(w):
-                            gx[j, x] += b * cs[x + o]
-                            gy[j, x] += a * cd[x + o]
+                    a0, b0 = ks[t], kd[t]
+                    for x in range(w):
+                        q = x + o
+                        p = x + t
+                        gx[j, x] += b0 * (cs[q] - cs[p])
+                        gy[j, x] += a0 * (cd[q] + cd[p])
             for x in range(w):
                 mg[j, x] = np.sqrt(gx[j, x] * gx[j, x] + gy[j, x] * gy[j, x])
         yc = max(y - 1, 0)            # max: an index pythran knows is >= 0 (the loop vectorises)

@@ -16,7 +16,6 @@ import numpy as np
 from scipy import ndimage
 
 from .._util import check_image, check_real
-from ._conv import separable
 
 __all__ = ["icanny"]
 
@@ -37,25 +36,48 @@ def _gauss1d(sigma: float) -> np.ndarray:
 
 def _factors(sigma: float) -> tuple[np.ndarray, np.ndarray]:
     """The 1-D factors (smoothing, difference) of the gradient filters: the Gaussian convolved
-    with the Sobel smoothing ``[1, 2, 1] / 4`` and with the difference ``[1, 0, -1] / 2``."""
+    with the Sobel smoothing ``[1, 2, 1] / 4`` and with the difference ``[1, 0, -1] / 2``, made
+    exactly symmetric and antisymmetric (the kernel relies on it)."""
     g = _gauss1d(sigma)
-    return np.convolve(g, [0.25, 0.5, 0.25]), np.convolve(g, [0.5, 0.0, -0.5])
+    smooth = np.convolve(g, [0.25, 0.5, 0.25])
+    diff = np.convolve(g, [0.5, 0.0, -0.5])
+    return 0.5 * (smooth + smooth[::-1]), 0.5 * (diff - diff[::-1])
 
 
 def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
     """Gradients ``(gx, gy)`` of a 2-D image smoothed with a Gaussian of ``sigma``, float64.
 
-    The NumPy reference of the first step of the kernel ``_canny.edges``. The smoothed image is
-    differentiated with the Sobel kernels divided by 8, so a ramp of slope 1 gives exactly 1
-    (grey levels per pixel). Both steps are one separable filter; the replicated border is that
-    of the image (for the smoothed image, the difference is confined to the outermost
-    ``w + 1`` pixels). ``gx`` is positive where intensity increases to the right, ``gy`` where
-    it increases downward. Outside the image the border pixel is replicated, so the image edge
-    itself is not an edge. Arguments are not checked (internal helper).
+    The NumPy reference of the first step of the kernel ``_canny.edges``, with its order of
+    sums. The smoothed image is differentiated with the Sobel kernels divided by 8, so a ramp
+    of slope 1 gives exactly 1 (grey levels per pixel). Both steps are one separable filter
+    (true convolution) on the image with its border replicated: for the smoothed image, the
+    difference is confined to the outermost ``w + 1`` pixels, and the image edge itself is not
+    an edge. ``gx`` is positive where intensity increases to the right, ``gy`` where it
+    increases downward. Arguments are not checked (internal helper).
     """
-    smooth, diff = _factors(sigma)
-    gx = separable(im, smooth, diff, replicate=True)
-    gy = separable(im, diff, smooth, replicate=True)
+    ks, kd = _factors(sigma)
+    r = ks.size // 2
+    h, w = im.shape
+    p = np.pad(np.asarray(im, dtype=np.float64), r, mode="edge")
+
+    def rows(i: int) -> np.ndarray:      # padded rows i .. i + h - 1, all columns
+        return p[i:i + h]
+
+    # down the columns: the centre row, then the pairs of rows r - t and r + t from the centre
+    cs = ks[r] * rows(r)
+    cd = np.zeros_like(cs)
+    for t in range(r):
+        cs = cs + ks[t] * (rows(2 * r - t) + rows(t))
+        cd = cd + kd[t] * (rows(2 * r - t) - rows(t))
+
+    def cols(a: np.ndarray, i: int) -> np.ndarray:
+        return a[:, i:i + w]
+
+    gx = np.zeros((h, w))
+    gy = ks[r] * cols(cd, r)
+    for t in range(r):
+        gx = gx + kd[t] * (cols(cs, 2 * r - t) - cols(cs, t))
+        gy = gy + ks[t] * (cols(cd, 2 * r - t) + cols(cd, t))
     return gx, gy
 
 
