@@ -195,17 +195,21 @@ def test_inormhist_kernels_agree_with_numpy(backend, dtype, monkeypatch):
     # the level histogram and look-up table of mvt/_kernels/_mono.py against np.bincount
     import mvt._kernels as K
 
-    im = np.random.default_rng(4).integers(0, 3000, (37, 53))
-    im = (im > 1500) if dtype == np.bool_ else (im % (256 if dtype == np.uint8 else 3000))
-    im = im.astype(dtype)
-    counts = np.bincount(im.ravel().astype(np.intp))
-    cdf = np.cumsum(counts)
-    c0 = cdf[counts > 0][0]
-    expected = ((cdf - c0) * (255.0 / (cdf[-1] - c0)))[im.astype(np.intp)]
     load = K.load
     monkeypatch.setattr(K, "load", lambda name, b=None: load(name, backend))
-    np.testing.assert_array_equal(mvt.inormhist(im), expected)
-    np.testing.assert_array_equal(mvt.inormhist(np.asfortranarray(im)), expected)
+    rng = np.random.default_rng(4)
+    for shape in [(37, 53), (6, 8), (3, 3), (2, 1)]:   # widths 4k + 1, 4k, 3 and 1
+        im = rng.integers(0, 3000, shape)
+        im = (im > 1500) if dtype == np.bool_ else (im % (256 if dtype == np.uint8 else 3000))
+        im = im.astype(dtype)
+        if im.min() == im.max():
+            im.flat[0] = not im.flat[0] if dtype == np.bool_ else im.flat[0] + 1
+        counts = np.bincount(im.ravel().astype(np.intp))
+        cdf = np.cumsum(counts)
+        c0 = cdf[counts > 0][0]
+        expected = ((cdf - c0) * (255.0 / (cdf[-1] - c0)))[im.astype(np.intp)]
+        np.testing.assert_array_equal(mvt.inormhist(im), expected)
+        np.testing.assert_array_equal(mvt.inormhist(np.asfortranarray(im)), expected)
 
 
 def test_imono_other_dtypes_and_views():
