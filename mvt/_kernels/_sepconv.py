@@ -1,7 +1,9 @@
 """Separable 2-D convolution, MATLAB ``conv2(kcol, krow, im, 'same')`` (mvt.filters._conv).
 
 One pass over the image: for each output row, the column kernel is accumulated into a one-row
-buffer, which the row kernel then filters, so the intermediate never exceeds one row.
+buffer, which the row kernel then filters, so the intermediate never exceeds one row. The
+buffer has room for the row kernel's reach beyond the image (zeros, or the border values), so
+every tap of the row kernel runs over the whole output row; three taps are summed per pass.
 
 ``out[y, x] = sum_t krow[t] * col[y, x + rr - t]`` and
 ``col[y, x] = sum_t kcol[t] * im[y + rc - t, x]`` with ``rc = len(kcol) // 2``,
@@ -29,35 +31,74 @@ def sepconv(im, kcol, krow, replicate, step, out):
     rc = nc // 2
     rr = nr // 2
     ho, wo = out.shape
-    buf = np.zeros(w)
+    # the column sums of one output row, with nr - 1 - rr places before and rr after for the
+    # row kernel's reach beyond the image: zeros, or the border values when replicating
+    pl = max(nr - 1 - rr, 0)
+    buf = np.zeros(w + nr - 1)
     for yo in range(ho):
         y = yo * step
-        buf[:] = 0.0
-        for t in range(nc):
-            yy = y + rc - t
-            if yy < 0 or yy >= h:
-                if replicate == 0:
-                    continue
-                yy = 0 if yy < 0 else h - 1
-            yy = max(yy, 0)       # known >= 0: the loop vectorises
-            k = kcol[t]
-            for x in range(w):    # float(): float32 pixels are weighted in double precision
-                buf[x] += k * float(im[yy, x])
-        for t in range(nr):
-            d = rr - t
-            kt = krow[t]
-            # outputs xo whose source x = xo * step + d lies inside 0..w-1
-            lo = 0 if d >= 0 else (-d + step - 1) // step
-            hi = (w - 1 - d) // step if w - 1 - d >= 0 else -1
-            if lo > wo:
-                lo = wo
-            if hi > wo - 1:
-                hi = wo - 1
-            if hi >= lo:
-                out[yo, lo:hi + 1] += kt * buf[lo * step + d:hi * step + d + 1:step]
-            if replicate != 0:
-                if lo > 0:
-                    out[yo, 0:lo] += kt * buf[0]
-                start = hi + 1 if hi + 1 > lo else lo
-                if start < wo:
-                    out[yo, start:wo] += kt * buf[w - 1]
+        for x in range(w):
+            buf[pl + x] = 0.0
+        # Three taps per pass over the row where their rows are all inside the image (or
+        # replicated), so that buf is loaded and stored a third as often; the sums are made in
+        # the same order as one tap at a time.
+        for t0 in range(0, nc, 3):
+            y0 = y + rc - t0
+            if t0 + 3 <= nc and (replicate != 0 or (y0 - 2 >= 0 and y0 < h)):
+                r0 = min(max(y0, 0), h - 1)
+                r1 = min(max(y0 - 1, 0), h - 1)
+                r2 = min(max(y0 - 2, 0), h - 1)
+                k0, k1, k2 = kcol[t0], kcol[t0 + 1], kcol[t0 + 2]
+                for x in range(w):   # float(): float32 pixels are weighted in double precision
+                    buf[pl + x] = (((buf[pl + x] + k0 * float(im[r0, x]))
+                                    + k1 * float(im[r1, x])) + k2 * float(im[r2, x]))
+                continue
+            for t in range(t0, min(t0 + 3, nc)):
+                yy = y + rc - t
+                if yy < 0 or yy >= h:
+                    if replicate == 0:
+                        continue
+                    yy = 0 if yy < 0 else h - 1
+                yy = max(yy, 0)       # known >= 0: the loop vectorises
+                k = kcol[t]
+                for x in range(w):
+                    buf[pl + x] += k * float(im[yy, x])
+        if replicate != 0:
+            for x in range(pl):
+                buf[x] = buf[pl]
+            for x in range(rr):
+                buf[pl + w + x] = buf[pl + w - 1]
+        # along the row: out[yo, xo] = sum_t krow[t] * buf[pl + xo * step + rr - t], three taps
+        # per pass, in the order of t
+        for t0 in range(0, nr, 3):
+            o = max(pl + rr - t0, 2)      # >= 2 when three taps follow
+            if t0 + 3 <= nr:
+                k0, k1, k2 = krow[t0], krow[t0 + 1], krow[t0 + 2]
+                if step == 1:
+                    for xo in range(wo):
+                        q = xo + o
+                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
+                                       + k2 * buf[q - 2])
+                elif step == 2:   # a stride known to the compiler: the loads vectorise
+                    for xo in range(wo):
+                        q = 2 * xo + o
+                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
+                                       + k2 * buf[q - 2])
+                else:
+                    for xo in range(wo):
+                        q = step * xo + o
+                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
+                                       + k2 * buf[q - 2])
+            else:
+                for t in range(t0, nr):
+                    o1 = max(pl + rr - t, 0)
+                    k = krow[t]
+                    if step == 1:
+                        for xo in range(wo):
+                            out[yo, xo] += k * buf[xo + o1]
+                    elif step == 2:
+                        for xo in range(wo):
+                            out[yo, xo] += k * buf[2 * xo + o1]
+                    else:
+                        for xo in range(wo):
+                            out[yo, xo] += k * buf[step * xo + o1]
