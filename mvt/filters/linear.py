@@ -338,8 +338,9 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     # the first level from the input itself (the kernel reads uint8, uint16 and float32 as they
     # are, exactly): a quarter or an eighth of the bytes of its float64 copy
     source = im
+    g = _gauss1d(sigma)
     for _ in range(N):
-        pyramid.append(_subsample(source, sigma, 2))
+        pyramid.append(separable(source, g, g, step=2))
         source = pyramid[-1]
     return pyramid
 
