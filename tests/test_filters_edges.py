@@ -284,3 +284,15 @@ def test_hysteresis_kernel_matches_label_reference(backend):
             out = raw.copy()
             load("_canny", backend).hysteresis(out, emax, th1, th0)   # in place
             np.testing.assert_array_equal(out, np.where(canny._hysteresis(e, th1, th0), e, 0.0))
+
+
+def test_hysteresis_kernel_tiny_magnitudes(backend):
+    # edge strengths among the subnormal floats: the seed test stays exact, and dividing an
+    # accepted (negated) value by emax again would overflow
+    e = np.array([[0, 7, 0], [0, 2, 0], [0, 8, 0]]) * 5e-324
+    emax = e.max()
+    out = e.copy()
+    load("_canny", backend).hysteresis(out, emax, 0.8, 0.1)
+    np.testing.assert_array_equal(out, np.where(canny._hysteresis(e / emax, 0.8, 0.1),
+                                                e / emax, 0.0))
+    assert out[0, 1] == 7 / 8 and out[2, 1] == 1.0

@@ -175,8 +175,11 @@ def hysteresis(e, emax, th1, th0):
                 pc = stack[n] % w
                 for rr in range(max(pr - 1, 0), min(pr + 2, h)):
                     for cc in range(max(pc - 1, 0), min(pc + 2, w)):
-                        q = e[rr, cc] / emax
-                        if q > 0.0 and (q > th0 or q >= th1):
+                        q = e[rr, cc]
+                        if q <= 0.0:      # accepted already (negative), or no edge
+                            continue
+                        q /= emax
+                        if q > th0 or q >= th1:
                             e[rr, cc] = -q
                             stack[n] = rr * w + cc
                             n += 1

@@ -63,7 +63,7 @@ def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
     def rows(i: int) -> np.ndarray:      # padded rows i .. i + h - 1, all columns
         return p[i:i + h]
 
-    # down the columns: the centre row, then the pairs of rows r - t and r + t from the centre
+    # down the columns: the centre row, then the pairs of rows r - t above and below it
     cs = ks[r] * rows(r)
     cd = np.zeros_like(cs)
     for t in range(r):
