@@ -2,8 +2,9 @@
 
 How it stays both fast and accurate:
 
-1. The image is shifted by a constant ``c`` (its median), so that a large common offset (an image
-   around 1e6) costs no precision: ``d = im - c`` is exact for such images.
+1. The image is shifted by a constant ``c`` (the median of a regular sample of its pixels), so
+   that a large common offset (an image around 1e6) costs no precision: ``d = im - c`` is exact
+   for such images.
 2. The window sums of ``d, d**2, ...`` come from the kernel ``mvt._kernels._morph`` (van
    Herk-style block sums: each window sum adds at most ``2n`` or ``2m`` terms, so its rounding
    error is bounded by the window, not by the image width as with cumulative sums). The central
@@ -61,10 +62,28 @@ def window_sum(a: np.ndarray, se: SE, hout: int, wout: int, backend: str | None)
     return out
 
 
+# The shift c is the median of at most this many pixels, sampled on a regular grid: any value
+# typical of the image serves (step 1 of the module notes), and a median of all of them cost
+# more than the window sums.
+_SAMPLE = 1 << 16
+
+
+def _typical(x: np.ndarray) -> float:
+    """The median of the finite values of a regular sample of ``x`` (of all of ``x`` if the
+    sample has none; 0 if ``x`` has none)."""
+    step = max(1, int(np.ceil(np.sqrt(x.size / _SAMPLE))))
+    for a in (x[::step, ::step], x):
+        finite = a[np.isfinite(a)]
+        if finite.size:
+            return float(np.median(finite))
+    return 0.0
+
+
 def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | None,
-            func: str) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
+            func: str) -> tuple[np.ndarray | float, np.ndarray, list[np.ndarray]]:
     """(count, mean, [M2, ..., M_order]) over the window of a 2-D plane, all float64
-    (``order`` 1: just the count and the mean).
+    (``order`` 1: just the count and the mean). ``count`` is a number where every window holds
+    all the elements of ``se`` (every edge mode but 'none').
 
     ``Mp`` is the p-th central moment ``sum((v - mean)**p) / count`` (population form).
     """
@@ -72,28 +91,37 @@ def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | Non
 
     hout, wout = out_shape(plane.shape, se, edge, func)
     x = as_float(plane)
-    finite = x[np.isfinite(x)]
-    c = float(np.median(finite)) if finite.size else 0.0
+    c = _typical(x)
     d = pad(x - c, se, edge, 0.0)
+    count: np.ndarray | float
     if edge == "none":
         valid = valid_padded(plane.shape, se, edge)
         count = window_sum(valid, se, hout, wout, backend)
     else:
         valid = None
-        count = np.full((hout, wout), float(se.total))
+        count = float(se.total)   # every window holds all its elements
     sums = [window_sum(d ** p if p > 1 else d, se, hout, wout, backend)
             for p in range(1, order + 1)]
+    # In place where an array is not needed again: each fresh image-sized array costs its page
+    # faults as well as its pass.
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        e = [s / count for s in sums]  # raw moments about c
+        for s in sums:
+            s /= count
+        e = sums  # raw moments about c
         mean = e[0]
         if order == 1:  # the mean alone: a sum of d is accurate, nothing to recompute
-            return count, mean + c, []
-        m = [e[1] - mean ** 2]
+            mean += c
+            return count, mean, []
+        m = []
         if order >= 3:
             m.append(e[2] - 3 * mean * e[1] + 2 * mean ** 3)
         if order >= 4:
             m.append(e[3] - 4 * mean * e[2] + 6 * mean ** 2 * e[1] - 3 * mean ** 4)
-        good = (m[0] > 0) & (mean ** 2 <= _RATIO[order] * m[0])
+        msq = mean ** 2
+        m.insert(0, e[1])
+        m[0] -= msq  # M2 = e[1] - mean**2, after its last use as e[1]
+        good = m[0] > 0
+        good &= msq <= _RATIO[order] * m[0]
         for mp in m:
             good &= np.isfinite(mp)
     redo = np.flatnonzero(~good.ravel())
@@ -108,7 +136,8 @@ def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | Non
         mean.ravel()[redo] = exact[:, 1]
         for i, mp in enumerate(m):
             mp.ravel()[redo] = exact[:, 2 + i]
-    return count, mean + c, m
+    mean += c
+    return count, mean, m
 
 
 def _ivar(im: Any, se: Any, op: Any, edge: Any = "border", backend: str | None = None
@@ -130,8 +159,10 @@ def _ivar(im: Any, se: Any, op: Any, edge: Any = "border", backend: str | None =
         count, _, m = moments(plane, s, edge, order, backend, func)
         with np.errstate(divide="ignore", invalid="ignore"):
             if order == 2:
-                out = m[0] * count / (count - 1)
-                out[count < 2] = np.nan
+                out = m[0]
+                out *= count
+                out /= count - 1
+                out[np.broadcast_to(count < 2, out.shape)] = np.nan
             elif order == 3:
                 out = m[1] / m[0] ** 1.5
             else:
