@@ -33,10 +33,10 @@ simd_builds = {}
 # loop scalar (the results are the same).
 kernel_args = []
 if use_pythran
-  kernel_args = meson.get_compiler('cpp').get_supported_arguments(['-fno-math-errno'])
+  cxx = meson.get_compiler('cpp')
+  kernel_args = cxx.get_supported_arguments(['-fno-math-errno'])
 endif
 if use_pythran and host_machine.cpu_family() == 'x86_64'
-  cxx = meson.get_compiler('cpp')
   if cxx.has_argument('-mavx2') and cxx.has_argument('-ffp-contract=off')
     simd_builds += {'avx2': ['-mavx2', '-ffp-contract=off']}
     py.extension_module('_cpu', '_cpu.cpp', install: true, subdir: 'mvt/_kernels')

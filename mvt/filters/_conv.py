@@ -30,7 +30,8 @@ def conv2(im: np.ndarray, k: np.ndarray) -> np.ndarray:
     return out
 
 
-_KERNEL_DTYPES = (np.float64, np.float32, np.uint8, np.uint16)
+# the dtypes the compiled kernels read as they are (others are converted to float64 first)
+KERNEL_DTYPES = (np.float64, np.float32, np.uint8, np.uint16)
 
 
 def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: bool = False,
@@ -48,7 +49,7 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
     kcol = np.ascontiguousarray(kcol, dtype=np.float64).ravel()
     krow = np.ascontiguousarray(krow, dtype=np.float64).ravel()
     im = np.asarray(im)
-    if im.dtype not in _KERNEL_DTYPES:
+    if im.dtype not in KERNEL_DTYPES:
         im = im.astype(np.float64)
     flag, step = int(bool(replicate)), int(step)
 

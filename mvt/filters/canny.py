@@ -16,6 +16,7 @@ import numpy as np
 from scipy import ndimage
 
 from .._util import check_image, check_real
+from ._conv import KERNEL_DTYPES
 
 __all__ = ["icanny"]
 
@@ -129,9 +130,6 @@ def _hysteresis(e: np.ndarray, th1: float, th0: float) -> np.ndarray:
     return keep[labels]
 
 
-_KERNEL_DTYPES = (np.uint8, np.uint16, np.float32, np.float64)
-
-
 def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.ndarray:
     """Canny edge detector.
 
@@ -225,7 +223,7 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     kernel = load("_canny")
     if im.dtype == np.bool_:
         im = im.view(np.uint8)
-    elif im.dtype not in _KERNEL_DTYPES:
+    elif im.dtype not in KERNEL_DTYPES:
         im = im.astype(np.float64)
     smooth, diff = _factors(sigma)
     e = np.zeros(im.shape)

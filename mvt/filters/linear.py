@@ -270,13 +270,6 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
     return np.sqrt(ih, out=ih)
 
 
-def _subsample(im: np.ndarray, sigma: float, step: int) -> np.ndarray:
-    """Smooth with ``kgauss(sigma)`` and keep every ``step``-th row and column from the first
-    (only the kept pixels are computed)."""
-    g = _gauss1d(sigma)
-    return separable(im, g, g, step=step)
-
-
 def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray]:
     """Gaussian pyramid: repeated smoothing and decimation by 2.
 
@@ -393,4 +386,5 @@ def ishrink(im: Any, sigma: float = 2, N: int = 2) -> np.ndarray:
     im = check_image(im, "ishrink")
     sigma = check_real(sigma, "ishrink", "sigma", positive=True)
     N = check_int(N, "ishrink", "N", min=1)
-    return _subsample(im, sigma, N)
+    g = _gauss1d(sigma)
+    return separable(im, g, g, step=N)   # only the kept pixels are computed

@@ -112,14 +112,15 @@ def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | Non
         if order == 1:  # the mean alone: a sum of d is accurate, nothing to recompute
             mean += c
             return count, mean, []
-        m = []
+        higher = []
         if order >= 3:
-            m.append(e[2] - 3 * mean * e[1] + 2 * mean ** 3)
+            higher.append(e[2] - 3 * mean * e[1] + 2 * mean ** 3)
         if order >= 4:
-            m.append(e[3] - 4 * mean * e[2] + 6 * mean ** 2 * e[1] - 3 * mean ** 4)
+            higher.append(e[3] - 4 * mean * e[2] + 6 * mean ** 2 * e[1] - 3 * mean ** 4)
         msq = mean ** 2
-        m.insert(0, e[1])
-        m[0] -= msq  # M2 = e[1] - mean**2, after its last use as e[1]
+        m2 = e[1]
+        m2 -= msq  # M2 = e[1] - mean**2, in place after the last use of e[1]
+        m = [m2, *higher]
         good = m[0] > 0
         good &= msq <= _RATIO[order] * m[0]
         for mp in m:
