@@ -64,7 +64,8 @@ def test_shows_the_image_without_blocking_and_removes_the_file(tmp_path):
     np.testing.assert_array_equal(mvt.loadpgm(out / "shown.pgm"), im)
     assert shown.exists()  # still there while the viewer runs
     assert wait_for(lambda: not shown.exists())  # and removed when it has exited
-    assert not shown.parent.exists()
+    # then its folder: a separate step of the helper, so it may lag the file by a moment
+    assert wait_for(lambda: not shown.parent.exists())
 
 
 def test_colour_image_is_a_ppm(tmp_path):
