@@ -197,7 +197,9 @@ def check_int(
         raise TypeError(f"{func}: argument {name!r} must be an integer, got {describe(x)}")
     if isinstance(x, np.ndarray) and x.size == 1:
         x = x.item()
-    if isinstance(x, numbers.Integral):
+    if type(x) is int:     # the common case, before the slow test against the Integral ABC
+        value = x
+    elif isinstance(x, numbers.Integral):
         value = int(x)
     elif isinstance(x, numbers.Real) and math.isfinite(float(x)) and float(x).is_integer():
         value = int(x)

@@ -175,7 +175,9 @@ def test_isobel_errors():
 def test_ipyramid_manual_example_to_1x1(camera):
     p = mvt.ipyramid(camera)
     assert [q.shape for q in p] == [(512 >> i, 512 >> i) for i in range(10)]
-    assert all(q.dtype == np.float64 for q in p)
+    # p[0] is the input (Release 2: p{1} = im), a copy in its own dtype; the rest computed
+    assert p[0].dtype == camera.dtype and not np.shares_memory(p[0], camera)
+    assert all(q.dtype == np.float64 for q in p[1:])
     np.testing.assert_array_equal(p[0], camera)
     # the manual's loop: the first 5 levels placed side by side fill 992 columns
     p5 = mvt.ipyramid(camera, 5)
@@ -190,7 +192,10 @@ def test_ipyramid_levels_are_smooth_then_decimate():
     for a, b in zip(p[:-1], p[1:], strict=True):
         np.testing.assert_allclose(b, same(a, mvt.kgauss(1.5))[::2, ::2], atol=1e-12)
     assert [q.shape for q in p] == [(13, 10), (7, 5), (4, 3), (2, 2)]
-    assert mvt.ipyramid(im, 1, 0)[0] is not im and len(mvt.ipyramid(im, 1, 0)) == 1
+    p0 = mvt.ipyramid(im, 1, 0)
+    assert len(p0) == 1 and not np.shares_memory(p0[0], im)
+    p0[0][0, 0] = -1.0     # the caller's image is not changed through the pyramid
+    assert im[0, 0] >= 0
     assert mvt.ipyramid(np.ones((5, 1)))[-1].shape == (1, 1)
 
 
@@ -202,7 +207,9 @@ def test_ipyramid_of_any_dtype_equals_that_of_its_float64_copy(camera, dtype):
     ref = mvt.ipyramid(im.astype(np.float64))
     p = mvt.ipyramid(im)
     assert len(p) == len(ref) == 7
-    for a, b in zip(p, ref, strict=True):
+    assert p[0].dtype == im.dtype
+    np.testing.assert_array_equal(p[0], im)
+    for a, b in zip(p[1:], ref[1:], strict=True):
         assert a.dtype == np.float64
         np.testing.assert_array_equal(a, b)
 

@@ -37,7 +37,8 @@ def zncc_normalise(num, tss, region, th, tw):
     """ZNCC scores from the correlations ``num[i, j] = sum(t * region[i:i+th, j:j+tw])`` of a
     zero-mean ``th x tw`` template with sum of squares ``tss`` (computed directly by
     :func:`zncc_search`, or by FFT elsewhere): each divided by ``sqrt(tss * var)``, the window's
-    variance sum from running sums; -1 for windows with no variation."""
+    variance sum from running sums, and clipped to [-1, 1] (rounding can step over); -1 for
+    windows with no variation."""
     th = max(th, 0)    # known >= 0, so the offset loads below vectorise
     tw = max(tw, 0)
     n = th * tw
@@ -67,5 +68,6 @@ def zncc_normalise(num, tss, region, th, tw):
             # branch (so the loop vectorises): ok is 1.0 or 0.0, and the score
             # num / sqrt(tss * var) where ok, else -1, exactly
             ok = 1.0 * ((tss > 0.0) & (var > 1e-12 * sqq))
-            out[i, j] = ok * (num[i, j] / np.sqrt(ok * (tss * var) + (1.0 - ok))) - (1.0 - ok)
+            score = ok * (num[i, j] / np.sqrt(ok * (tss * var) + (1.0 - ok))) - (1.0 - ok)
+            out[i, j] = min(max(score, -1.0), 1.0)
     return out

@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._util import check_image, check_int, check_real, describe
-from ._conv import conv2, separable
+from ._conv import KERNEL_DTYPES, conv2, separable
 
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
 
@@ -285,10 +285,11 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
 
     Returns
     -------
-    list of N+1 ndarrays of float64
-        ``p[0]`` is the input (as float64, a copy); ``p[i+1]`` is ``p[i]`` smoothed with
-        ``kgauss(sigma)`` (zero padding, as :func:`ismooth`) with its even-numbered rows and
-        columns kept, so its size is ``ceil(h/2) x ceil(w/2)`` of the previous level.
+    list of N+1 ndarrays
+        ``p[0]`` is a copy of the input in its own dtype (Release 2: ``p{1} = im``);
+        ``p[i+1]``, float64, is ``p[i]`` smoothed with ``kgauss(sigma)`` (zero padding, as
+        :func:`ismooth`) with its even-numbered rows and columns kept, so its size is
+        ``ceil(h/2) x ceil(w/2)`` of the previous level.
 
     Raises
     ------
@@ -309,6 +310,10 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     same levels as Release 2 whenever Release 2 reached 1x1. Release 2 accepted only greyscale
     images; mvt processes every plane.
 
+    ``p[0]`` selects the input's pixels and computes nothing, so it keeps the input's dtype
+    (CONVENTIONS 3, as Release 2 returned ``im`` itself); it is a copy, so changing it leaves
+    the input alone. ``p[0].astype(float)`` gives the float64 level.
+
     References
     ----------
     Machine Vision Toolbox Release 2 manual, ``ipyramid``.
@@ -327,15 +332,27 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     if N is None:
         N = math.ceil(math.log2(max(im.shape[0], im.shape[1])))
     N = check_int(N, "ipyramid", "N", min=0)
-    pyramid = [np.array(im, dtype=np.float64)]
-    # the first level from the input itself (the kernel reads uint8, uint16 and float32 as they
-    # are, exactly): a quarter or an eighth of the bytes of its float64 copy
-    source = im
+    from .._kernels import load
+
+    kernel = load("_sepconv")
     g = _gauss1d(sigma)
-    for _ in range(N):
-        pyramid.append(separable(source, g, g, step=2))
-        source = pyramid[-1]
-    return pyramid
+    # the kernel reads uint8, uint16 and float32 as they are, exactly
+    source = im if im.dtype in KERNEL_DTYPES else im.astype(np.float64)
+
+    def levels(plane: np.ndarray) -> list[np.ndarray]:
+        # the kernel called directly: the small levels cost little more than their call
+        out = []
+        for _ in range(N):
+            level = np.zeros(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2))
+            kernel.sepconv(plane, g, g, 0, 2, level)
+            out.append(level)
+            plane = level
+        return out
+
+    if im.ndim == 2:
+        return [im.copy(), *levels(np.ascontiguousarray(source))]
+    planes = [levels(np.ascontiguousarray(source[..., c])) for c in range(im.shape[2])]
+    return [im.copy(), *(np.stack(level, axis=2) for level in zip(*planes, strict=True))]
 
 
 def ishrink(im: Any, sigma: float = 2, N: int = 2) -> np.ndarray:

@@ -139,11 +139,15 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray) -
 
     th, tw = t.shape
     rh, rw = region.shape
-    shape = [fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)]
+    n0, n1 = fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)
     # circular correlation of a zero-padded region: rows th-1.. of the result are the valid part
-    full = fft.irfft2(fft.rfft2(region, shape) * fft.rfft2(t[::-1, ::-1], shape), shape)
-    num = np.ascontiguousarray(full[th - 1:rh, tw - 1:rw])
-    return kern.zncc_normalise(num, tss, region, np.int64(th), np.int64(tw))
+    spec = fft.rfft2(region, (n0, n1))
+    # the template's rows beyond th are zeros: its rows are transformed before the padding, and
+    # of the product's rows only the valid ones are transformed back
+    spec *= fft.fft(fft.rfft(t[::-1, ::-1], n1, axis=1), n0, axis=0)
+    num = fft.irfft(fft.ifft(spec, axis=0, overwrite_x=True)[th - 1:rh], n1, axis=1)
+    return kern.zncc_normalise(np.ascontiguousarray(num[:, tw - 1:rw]), tss, region,
+                               np.int64(th), np.int64(tw))
 
 
 class MatchResult(NamedTuple):
@@ -156,6 +160,8 @@ class MatchResult(NamedTuple):
 
 
 def _search(search: Any) -> tuple[int, int, int, int]:
+    if type(search) is int and search >= 0:
+        return -search, search, -search, search
     s = np.asarray(search)
     if s.dtype.kind not in "iuf" or s.ndim > 1 or s.size not in (1, 4):
         raise ValueError("imatch: argument 'search' must be an integer s or "
@@ -250,7 +256,6 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
         s = kern.zncc_search(t, tss, region, np.int64(ny), np.int64(nx))
     else:
         s = _zncc_search_fft(kern, t, tss, region)
-    np.clip(s, -1.0, 1.0, out=s)
     k = int(np.argmax(s.T))  # first maximum with dx slowest, as Release 2's loops
     j, i = divmod(k, ny)
     xm = np.array([xmin + j, ymin + i, s[i, j]], dtype=np.float64)
