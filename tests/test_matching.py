@@ -236,3 +236,12 @@ def test_imatch_fft_path_agrees_with_direct(backend):
     xm, s = mvt.imatch(im, shifted, 100, 100, 15, 40)
     assert xm[:2].tolist() == [14, -9] and s.shape == (81, 81)
     assert xm[2] == pytest.approx(1.0, abs=1e-9)
+
+
+def test_zncc_normalise_clips_to_the_unit_interval(backend):
+    # rounding can carry a score just past +-1; the kernel clips, on every backend
+    k = load("_match", backend)
+    region = np.ascontiguousarray(np.arange(36.0).reshape(6, 6) ** 1.5)
+    num = np.array([[1e9, -1e9], [0.0, 1e-3]])
+    s = k.zncc_normalise(num, 10.0, region, np.int64(5), np.int64(5))
+    assert s[0, 0] == 1.0 and s[0, 1] == -1.0 and s[1, 0] == 0.0 and 0.0 < s[1, 1] < 1.0
