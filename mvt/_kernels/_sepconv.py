@@ -3,8 +3,7 @@
 One pass over the image: for each output row, the column kernel is accumulated into a one-row
 buffer, which the row kernel then filters, so the intermediate never exceeds one row. The
 buffer has room for the row kernel's reach beyond the image (zeros, or the border values), so
-every tap of the row kernel runs over the whole output row; five (or three) taps are summed
-per pass.
+every tap of the row kernel runs over the whole output row; three taps are summed per pass.
 
 ``out[y, x] = sum_t krow[t] * col[y, x + rr - t]`` and
 ``col[y, x] = sum_t kcol[t] * im[y + rc - t, x]`` with ``rc = len(kcol) // 2``,
@@ -40,82 +39,49 @@ def sepconv(im, kcol, krow, replicate, step, out):
         y = yo * step
         for x in range(w):
             buf[pl + x] = 0.0
-        # Five (or three) taps per pass over the row where their rows are all inside the image
-        # (or replicated), so that buf is loaded and stored a fifth as often; the sums are made
-        # in the same order as one tap at a time.
-        t0 = 0
-        while t0 < nc:
+        # Three taps per pass over the row where their rows are all inside the image (or
+        # replicated), so that buf is loaded and stored a third as often; the sums are made in
+        # the same order as one tap at a time.
+        for t0 in range(0, nc, 3):
             y0 = y + rc - t0
-            if t0 + 5 <= nc and (replicate != 0 or (y0 - 4 >= 0 and y0 < h)):
+            if t0 + 3 <= nc and (replicate != 0 or (y0 - 2 >= 0 and y0 < h)):
                 r0 = min(max(y0, 0), h - 1)
                 r1 = min(max(y0 - 1, 0), h - 1)
                 r2 = min(max(y0 - 2, 0), h - 1)
-                r3 = min(max(y0 - 3, 0), h - 1)
-                r4 = min(max(y0 - 4, 0), h - 1)
                 k0, k1, k2 = kcol[t0], kcol[t0 + 1], kcol[t0 + 2]
-                k3, k4 = kcol[t0 + 3], kcol[t0 + 4]
                 for x in range(w):   # float(): float32 pixels are weighted in double precision
-                    buf[pl + x] = (((((buf[pl + x] + k0 * float(im[r0, x]))
-                                      + k1 * float(im[r1, x])) + k2 * float(im[r2, x]))
-                                    + k3 * float(im[r3, x])) + k4 * float(im[r4, x]))
-                t0 += 5
-            elif t0 + 3 <= nc and (replicate != 0 or (y0 - 2 >= 0 and y0 < h)):
-                r0 = min(max(y0, 0), h - 1)
-                r1 = min(max(y0 - 1, 0), h - 1)
-                r2 = min(max(y0 - 2, 0), h - 1)
-                k0, k1, k2 = kcol[t0], kcol[t0 + 1], kcol[t0 + 2]
-                for x in range(w):
                     buf[pl + x] = (((buf[pl + x] + k0 * float(im[r0, x]))
                                     + k1 * float(im[r1, x])) + k2 * float(im[r2, x]))
-                t0 += 3
-            else:
-                yy = y0
-                if yy >= 0 and yy < h or replicate != 0:
-                    yy = min(max(yy, 0), h - 1)     # known >= 0: the loop vectorises
-                    k = kcol[t0]
-                    for x in range(w):
-                        buf[pl + x] += k * float(im[yy, x])
-                t0 += 1
+                continue
+            for t in range(t0, min(t0 + 3, nc)):
+                yy = y + rc - t
+                if yy < 0 or yy >= h:
+                    if replicate == 0:
+                        continue
+                    yy = 0 if yy < 0 else h - 1
+                yy = max(yy, 0)       # known >= 0: the loop vectorises
+                k = kcol[t]
+                for x in range(w):
+                    buf[pl + x] += k * float(im[yy, x])
         if replicate != 0:
             for x in range(pl):
                 buf[x] = buf[pl]
             for x in range(rr):
                 buf[pl + w + x] = buf[pl + w - 1]
-        # along the row: out[yo, xo] = sum_t krow[t] * buf[pl + xo * step + rr - t], five, three
-        # or one taps per pass, in the order of t
-        t0 = 0
-        while t0 < nr:
-            if t0 + 5 <= nr:
-                o = max(pl + rr - t0, 4)      # >= 4 when five taps follow
+        # along the row: out[yo, xo] = sum_t krow[t] * buf[pl + xo * step + rr - t], three taps
+        # per pass, in the order of t
+        for t0 in range(0, nr, 3):
+            o = max(pl + rr - t0, 2)      # >= 2 when three taps follow
+            if t0 + 3 <= nr:
                 k0, k1, k2 = krow[t0], krow[t0 + 1], krow[t0 + 2]
-                k3, k4 = krow[t0 + 3], krow[t0 + 4]
                 if step == 1:
                     for xo in range(wo):
                         q = xo + o
-                        out[yo, xo] = (((((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
-                                         + k2 * buf[q - 2]) + k3 * buf[q - 3]) + k4 * buf[q - 4])
+                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
+                                       + k2 * buf[q - 2])
                 elif step == 2:   # a stride known to the compiler: the loads vectorise
                     for xo in range(wo):
                         q = 2 * xo + o
-                        out[yo, xo] = (((((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
-                                         + k2 * buf[q - 2]) + k3 * buf[q - 3]) + k4 * buf[q - 4])
-                else:
-                    for xo in range(wo):
-                        q = step * xo + o
-                        out[yo, xo] = (((((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
-                                         + k2 * buf[q - 2]) + k3 * buf[q - 3]) + k4 * buf[q - 4])
-                t0 += 5
-            elif t0 + 3 <= nr:
-                o = max(pl + rr - t0, 2)      # >= 2 when three taps follow
-                k0, k1, k2 = krow[t0], krow[t0 + 1], krow[t0 + 2]
-                if step == 1:
-                    for xo in range(wo):
-                        q = xo + o
-                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
-                                       + k2 * buf[q - 2])
-                elif step == 2:
-                    for xo in range(wo):
-                        q = 2 * xo + o
                         out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
                                        + k2 * buf[q - 2])
                 else:
@@ -123,17 +89,16 @@ def sepconv(im, kcol, krow, replicate, step, out):
                         q = step * xo + o
                         out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
                                        + k2 * buf[q - 2])
-                t0 += 3
             else:
-                o1 = max(pl + rr - t0, 0)
-                k = krow[t0]
-                if step == 1:
-                    for xo in range(wo):
-                        out[yo, xo] += k * buf[xo + o1]
-                elif step == 2:
-                    for xo in range(wo):
-                        out[yo, xo] += k * buf[2 * xo + o1]
-                else:
-                    for xo in range(wo):
-                        out[yo, xo] += k * buf[step * xo + o1]
-                t0 += 1
+                for t in range(t0, nr):
+                    o1 = max(pl + rr - t, 0)
+                    k = krow[t]
+                    if step == 1:
+                        for xo in range(wo):
+                            out[yo, xo] += k * buf[xo + o1]
+                    elif step == 2:
+                        for xo in range(wo):
+                            out[yo, xo] += k * buf[2 * xo + o1]
+                    else:
+                        for xo in range(wo):
+                            out[yo, xo] += k * buf[step * xo + o1]
