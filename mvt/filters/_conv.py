@@ -31,7 +31,15 @@ def conv2(im: np.ndarray, k: np.ndarray) -> np.ndarray:
 
 
 # the dtypes the compiled kernels read as they are (others are converted to float64 first)
-KERNEL_DTYPES = (np.float64, np.float32, np.uint8, np.uint16)
+_KERNEL_DTYPES = (np.float64, np.float32, np.uint8, np.uint16)
+
+
+def kernel_input(im: np.ndarray) -> np.ndarray:
+    """``im`` in a dtype the compiled filter kernels read exactly: bool as uint8 (a view), the
+    kernel dtypes as they are, any other as a float64 copy."""
+    if im.dtype == np.bool_:
+        return im.view(np.uint8)
+    return im if im.dtype in _KERNEL_DTYPES else im.astype(np.float64)
 
 
 def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: bool = False,
@@ -40,17 +48,15 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
 
     The compiled kernel ``mvt/_kernels/_sepconv.py`` does both 1-D passes row by row with a
     one-row buffer. ``replicate`` extends the image by its border pixels instead of zeros.
-    ``im`` is ``(H, W)`` or ``(H, W, P)`` of any real dtype (uint8, uint16, float32 and float64
-    are read directly, others converted to float64); the result is float64. Callers validate.
+    ``im`` is ``(H, W)`` or ``(H, W, P)`` of any real dtype (read as :func:`kernel_input`
+    says); the result is float64. Callers validate.
     """
     from .._kernels import load
 
     kernel = load("_sepconv", backend)
     kcol = np.ascontiguousarray(kcol, dtype=np.float64).ravel()
     krow = np.ascontiguousarray(krow, dtype=np.float64).ravel()
-    im = np.asarray(im)
-    if im.dtype not in KERNEL_DTYPES:
-        im = im.astype(np.float64)
+    im = kernel_input(np.asarray(im))
     flag, step = int(bool(replicate)), int(step)
 
     def one(plane: np.ndarray) -> np.ndarray:

@@ -16,7 +16,7 @@ import numpy as np
 from scipy import ndimage
 
 from .._util import check_image, check_real
-from ._conv import KERNEL_DTYPES
+from ._conv import kernel_input
 
 __all__ = ["icanny"]
 
@@ -221,10 +221,7 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     from .._kernels import load
 
     kernel = load("_canny")
-    if im.dtype == np.bool_:
-        im = im.view(np.uint8)
-    elif im.dtype not in KERNEL_DTYPES:
-        im = im.astype(np.float64)
+    im = kernel_input(im)
     smooth, diff = _factors(sigma)
     e = np.zeros(im.shape)
     emax = kernel.edges(np.ascontiguousarray(im), smooth, diff, e)

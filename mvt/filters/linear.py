@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._util import check_image, check_int, check_real, describe
-from ._conv import KERNEL_DTYPES, conv2, separable
+from ._conv import conv2, kernel_input, separable
 
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
 
@@ -336,8 +336,7 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
 
     kernel = load("_sepconv")
     g = _gauss1d(sigma)
-    # the kernel reads uint8, uint16 and float32 as they are, exactly
-    source = im if im.dtype in KERNEL_DTYPES else im.astype(np.float64)
+    source = kernel_input(im)   # uint8 ... float32 read as they are, exactly
 
     def levels(plane: np.ndarray) -> list[np.ndarray]:
         # the kernel called directly: the small levels cost little more than their call
