@@ -232,6 +232,10 @@ def ccxyz(lam: Any, e: Any = None) -> np.ndarray:
                              "when a spectrum 'e' is given (sort 'lam' and 'e' together)")
     w = _sample_weights(lam_m)
     cmf = _cmf(lam_m)                                   # (N, 3)
+    # chromaticity does not depend on the spectrum's scale: each spectrum scaled to a largest
+    # magnitude of 1, so that subnormal (or huge) values keep their precision in the sums
+    scale = np.abs(spec).max(axis=0)
+    spec = spec / np.where(scale > 0, scale, 1.0)
     weighted = spec * (w if spec.ndim == 1 else w[:, None])
     xyz = np.tensordot(weighted, cmf, axes=([0], [0]))  # (3,) or (M, 3)
     total = xyz.sum(axis=-1, keepdims=True)
