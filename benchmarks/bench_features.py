@@ -43,8 +43,9 @@ def image(request, camera512, camera2048):
     return camera512 if request.param == 512 else camera2048
 
 
-def _run(benchmark, group, lib, f, args, rounds):
-    """bench() with a fixed, small number of rounds, so the 2048 runs stay short."""
+def _run(benchmark, group, lib, f, args, rounds, warmup_rounds=1):
+    """bench() with a fixed number of rounds: few, so that the 2048 runs stay short, or many
+    (with warm-up) for calls of well under a millisecond, whose first rounds time cold caches."""
     benchmark.group = group
     benchmark.extra_info["lib"] = lib
     prev = None
@@ -54,7 +55,8 @@ def _run(benchmark, group, lib, f, args, rounds):
         prev = cv2.getNumThreads()
         cv2.setNumThreads(1)
     try:
-        return benchmark.pedantic(f, args=args, rounds=rounds, iterations=1, warmup_rounds=1)
+        return benchmark.pedantic(f, args=args, rounds=rounds, iterations=1,
+                                  warmup_rounds=warmup_rounds)
     finally:
         if prev is not None:
             import cv2
@@ -120,4 +122,5 @@ def test_imatch(benchmark, camera512, lib, w2, search):
         from skimage.feature import match_template
 
         f, args = match_template, (region.astype(float), tmpl.astype(float))
-    _run(benchmark, group, lib, f, args, 50)
+    # imatch is called once per feature, many times in a row: steady state, as in that loop
+    _run(benchmark, group, lib, f, args, 1000, warmup_rounds=50)

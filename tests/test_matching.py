@@ -238,6 +238,25 @@ def test_imatch_fft_path_agrees_with_direct(backend):
     assert xm[2] == pytest.approx(1.0, abs=1e-9)
 
 
+@pytest.mark.parametrize("th,ny,nx", [(31, 65, 65), (1, 600, 1), (41, 1, 300), (11, 200, 2),
+                                       (7, 3, 700), (61, 40, 50)])
+def test_imatch_fft_of_every_shape_agrees_with_direct(th, ny, nx):
+    # a single row or column of offsets, a template as tall as the region, non-square regions
+    from mvt.matching.similarity import _zncc_search_fft
+
+    rng = np.random.default_rng(th + ny)
+    region = np.ascontiguousarray(rng.integers(0, 256, (th + ny - 1, th + nx - 1)) * 1.0)
+    region[:, : min(nx, 5)] = 7.0  # some windows with no variation
+    t = rng.random((th, th)) * 100
+    t -= t.mean()
+    tss = float((t * t).sum())
+    k = load("_match")
+    direct = k.zncc_search(t, tss, region, ny, nx)
+    got = _zncc_search_fft(k, t, tss, region)
+    assert got.shape == (ny, nx)
+    np.testing.assert_allclose(got, direct, atol=1e-11)
+
+
 def test_zncc_normalise_clips_to_the_unit_interval(backend):
     # rounding can carry a score just past +-1; the kernel clips, on every backend
     k = load("_match", backend)

@@ -140,12 +140,21 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray) -
     th, tw = t.shape
     rh, rw = region.shape
     n0, n1 = fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)
-    # circular correlation of a zero-padded region: rows th-1.. of the result are the valid part
-    spec = fft.rfft2(region, (n0, n1))
-    # the template's rows beyond th are zeros: its rows are transformed before the padding, and
-    # of the product's rows only the valid ones are transformed back
-    spec *= fft.fft(fft.rfft(t[::-1, ::-1], n1, axis=1), n0, axis=0)
-    num = fft.irfft(fft.ifft(spec, axis=0, overwrite_x=True)[th - 1:rh], n1, axis=1)
+    # circular correlation of the zero-padded region with the reversed template: rows th-1..
+    # of the result are the valid part. The rows of both are transformed in one call (padded
+    # here: scipy's own padding costs more), then the columns of each; the template's zero rows
+    # are not transformed, and of the product only the valid rows are transformed back.
+    rows = np.zeros((rh + th, n1))
+    rows[:rh, :rw] = region
+    rows[rh:, :tw] = t[::-1, ::-1]
+    rows = fft.rfft(rows, axis=1)
+    prod = np.zeros((n0, rows.shape[1]), rows.dtype)
+    prod[:rh] = rows[:rh]
+    tspec = np.zeros_like(prod)
+    tspec[:th] = rows[rh:]
+    prod = fft.fft(prod, axis=0, overwrite_x=True)
+    prod *= fft.fft(tspec, axis=0, overwrite_x=True)
+    num = fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[th - 1:rh], n1, axis=1)
     return kern.zncc_normalise(np.ascontiguousarray(num[:, tw - 1:rw]), tss, region,
                                np.int64(th), np.int64(tw))
 
