@@ -116,7 +116,9 @@ def test_icanny(benchmark, image_u8, lib):
 
 # ---------------------------------------------------------------- ipyramid
 def _pyramid_cv2(im):
-    levels = [im]
+    # level 0 a copy, as ipyramid's p[0] (and the SciPy and skimage versions below): the same
+    # result, the caller's image not shared
+    levels = [im.copy()]
     while levels[-1].shape[0] > 1 or levels[-1].shape[1] > 1:
         levels.append(cv2.pyrDown(levels[-1]))
     return levels
