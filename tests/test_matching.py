@@ -246,7 +246,7 @@ def test_imatch_fft_of_every_shape_agrees_with_direct(th, ny, nx):
 
     rng = np.random.default_rng(th + ny)
     region = np.ascontiguousarray(rng.integers(0, 256, (th + ny - 1, th + nx - 1)) * 1.0)
-    region[:, : min(nx, 5)] = 7.0  # some windows with no variation
+    region[:, : min(nx, 5)] = 7.0  # constant columns: flat windows where the template is 1 wide
     t = rng.random((th, th)) * 100
     t -= t.mean()
     tss = float((t * t).sum())

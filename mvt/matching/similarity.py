@@ -147,11 +147,11 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray) -
     rows = np.zeros((rh + th, n1))
     rows[:rh, :rw] = region
     rows[rh:, :tw] = t[::-1, ::-1]
-    rows = fft.rfft(rows, axis=1)
-    prod = np.zeros((n0, rows.shape[1]), rows.dtype)
-    prod[:rh] = rows[:rh]
+    rowspec = fft.rfft(rows, axis=1)
+    prod = np.zeros((n0, rowspec.shape[1]), rowspec.dtype)
+    prod[:rh] = rowspec[:rh]
     tspec = np.zeros_like(prod)
-    tspec[:th] = rows[rh:]
+    tspec[:th] = rowspec[rh:]
     prod = fft.fft(prod, axis=0, overwrite_x=True)
     prod *= fft.fft(tspec, axis=0, overwrite_x=True)
     num = fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[th - 1:rh], n1, axis=1)
