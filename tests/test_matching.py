@@ -164,15 +164,33 @@ def test_imatch_errors():
     assert mvt.imatch(im, bad, 20, 10, 3, 2).xm[2] <= 1  # NaN outside the windows: fine
 
 
+def _direct(k, t, tss, region, ny, nx):
+    out = np.full((ny, nx), np.nan)
+    k.zncc_search(np.ascontiguousarray(t), tss, region, out)
+    return out
+
+
+def _fft(k, t, tss, region, ny, nx):
+    from mvt.matching.similarity import _zncc_search_fft
+
+    out = np.full((ny, nx), np.nan)
+    _zncc_search_fft(k, t, tss, region, out)
+    return out
+
+
+def _normalise(k, num, j0, tss, region, tsize):
+    out = np.full((region.shape[0] - tsize + 1, region.shape[1] - tsize + 1), np.nan)
+    k.zncc_normalise(num, np.int64(j0), tss, region, np.int64(tsize), np.int64(tsize), out)
+    return out
+
+
 def test_kernel_backends_identical(backend):
     rng = np.random.default_rng(2)
     t = rng.random((5, 7))
     t -= t.mean()
     region = rng.random((5 + 8, 7 + 6)) * 255
-    a = load("_match", backend).zncc_search(np.ascontiguousarray(t), float((t * t).sum()), region,
-                                            9, 7)
-    b = load("_match", "python").zncc_search(np.ascontiguousarray(t), float((t * t).sum()),
-                                             region, 9, 7)
+    a = _direct(load("_match", backend), t, float((t * t).sum()), region, 9, 7)
+    b = _direct(load("_match", "python"), t, float((t * t).sum()), region, 9, 7)
     assert np.array_equal(a, b)
     assert a[3, 4] == pytest.approx(_zncc_def(t, region[3:8, 4:11]), abs=1e-12)
 
@@ -213,7 +231,7 @@ def test_subpixel_errors():
 
 
 def test_imatch_fft_path_agrees_with_direct(backend):
-    from mvt.matching.similarity import _DIRECT_MAX, _zncc_search_fft
+    from mvt.matching.similarity import _DIRECT_MAX
 
     rng = np.random.default_rng(9)
     im = rng.random((200, 200)) * 255
@@ -221,16 +239,19 @@ def test_imatch_fft_path_agrees_with_direct(backend):
     t -= t.mean()
     region = np.ascontiguousarray(im[40:160, 30:150])
     ny, nx = 120 - 30, 120 - 30
-    assert ny * nx * t.size > _DIRECT_MAX  # a search of this size takes the FFT path
+    assert ny * region.shape[1] * t.size > _DIRECT_MAX  # a search this large takes the FFT path
     k = load("_match", backend)
     tss = float((t * t).sum())
-    direct = k.zncc_search(t, tss, region, ny, nx)
-    fft = _zncc_search_fft(k, t, tss, region)
+    direct = _direct(k, t, tss, region, ny, nx)
+    fft = _fft(k, t, tss, region, ny, nx)
     np.testing.assert_allclose(fft, direct, atol=1e-12)
-    # both backends normalise identically
-    num = np.ascontiguousarray(direct * 0 + rng.random(direct.shape))
-    assert np.array_equal(k.zncc_normalise(num, tss, region, 31, 31),
-                          load("_match", "python").zncc_normalise(num, tss, region, 31, 31))
+    # both backends normalise identically, reading the correlations from column j0 on
+    num = rng.random((ny, nx + 40))
+    assert np.array_equal(_normalise(k, num, 30, tss, region, 31),
+                          _normalise(load("_match", "python"), num, 30, tss, region, 31))
+    assert np.array_equal(_normalise(k, num, 30, tss, region, 31),
+                          _normalise(k, np.ascontiguousarray(num[:, 30:30 + nx]), 0, tss, region,
+                                     31))
     # and through imatch: a large search recovers the shift
     shifted = np.roll(im, (-9, 14), axis=(0, 1))
     xm, s = mvt.imatch(im, shifted, 100, 100, 15, 40)
@@ -238,12 +259,28 @@ def test_imatch_fft_path_agrees_with_direct(backend):
     assert xm[2] == pytest.approx(1.0, abs=1e-9)
 
 
+def test_imatch_fft_path_against_definition_with_a_large_mean():
+    from mvt.matching.similarity import _DIRECT_MAX
+
+    # float data far from zero: the window sums swept down the region must not drift
+    rng = np.random.default_rng(4)
+    im = rng.random((160, 170)) * 3 + 1000.0
+    im2 = np.roll(im, (5, -7), axis=(0, 1))
+    x, y, w2, srch = 80, 75, 12, [-30, 33, -28, 29]
+    xm, s = mvt.imatch(im, im2, x, y, w2, srch)
+    assert s.shape[0] * (s.shape[1] + 2 * w2) * (2 * w2 + 1) ** 2 > _DIRECT_MAX  # the FFT path
+    t = im[y - w2:y + w2 + 1, x - w2:x + w2 + 1]
+    for i, dy in enumerate(range(-28, 30)):
+        for j, dx in list(enumerate(range(-30, 34)))[i % 5::5]:
+            q = im2[y + dy - w2:y + dy + w2 + 1, x + dx - w2:x + dx + w2 + 1]
+            assert s[i, j] == pytest.approx(_zncc_def(t, q), abs=1e-9)
+    np.testing.assert_allclose(xm, [-7, 5, 1], atol=1e-9)
+
+
 @pytest.mark.parametrize("th,ny,nx", [(31, 65, 65), (1, 600, 1), (41, 1, 300), (11, 200, 2),
                                        (7, 3, 700), (61, 40, 50)])
 def test_imatch_fft_of_every_shape_agrees_with_direct(th, ny, nx):
     # a single row or column of offsets, a template as tall as the region, non-square regions
-    from mvt.matching.similarity import _zncc_search_fft
-
     rng = np.random.default_rng(th + ny)
     region = np.ascontiguousarray(rng.integers(0, 256, (th + ny - 1, th + nx - 1)) * 1.0)
     region[:, : min(nx, 5)] = 7.0  # constant columns: flat windows where the template is 1 wide
@@ -251,9 +288,8 @@ def test_imatch_fft_of_every_shape_agrees_with_direct(th, ny, nx):
     t -= t.mean()
     tss = float((t * t).sum())
     k = load("_match")
-    direct = k.zncc_search(t, tss, region, ny, nx)
-    got = _zncc_search_fft(k, t, tss, region)
-    assert got.shape == (ny, nx)
+    direct = _direct(k, t, tss, region, ny, nx)
+    got = _fft(k, t, tss, region, ny, nx)
     np.testing.assert_allclose(got, direct, atol=1e-11)
 
 
@@ -262,5 +298,5 @@ def test_zncc_normalise_clips_to_the_unit_interval(backend):
     k = load("_match", backend)
     region = np.ascontiguousarray(np.arange(36.0).reshape(6, 6) ** 1.5)
     num = np.array([[1e9, -1e9], [0.0, 1e-3]])
-    s = k.zncc_normalise(num, 10.0, region, np.int64(5), np.int64(5))
+    s = _normalise(k, num, 0, 10.0, region, 5)
     assert s[0, 0] == 1.0 and s[0, 1] == -1.0 and s[1, 0] == 0.0 and 0.0 < s[1, 1] < 1.0

@@ -127,36 +127,52 @@ def isimilarity(im1: Any, im2: Any, c1: Any, c2: Any, w: int) -> float:
     return zncc(a[y1 - w:y1 + w + 1, x1 - w:x1 + w + 1], b[y2 - w:y2 + w + 1, x2 - w:x2 + w + 1])
 
 
-# Up to this many multiply-adds (offsets x template pixels) the direct sum of the kernel is
-# quicker; beyond it the correlation is done with FFTs, O(region log region) instead.
-_DIRECT_MAX = 1 << 18
+# Up to this many multiply-adds (rows of offsets x region width x template pixels: the
+# direct kernel sweeps whole rows) the direct sum is quicker (measured: the two cost the same
+# at 0.7-0.8 M); beyond it the correlation is done with FFTs, O(region log region) instead.
+_DIRECT_MAX = 3 << 18
 
 
-def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray) -> np.ndarray:
-    """The same scores as the kernel ``_match.zncc_search``, with the correlation ``sum(t q)``
-    at every offset computed by FFT; the kernel normalises it with running sums."""
+def _correlations_fft(t: np.ndarray, region: np.ndarray) -> np.ndarray:
+    """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT
+    (``num`` is ``(ny, n1)``, ``n1 >= rw`` the transform length: columns outside
+    ``tw - 1 .. rw - 1`` are not correlations)."""
     from scipy import fft
 
     th, tw = t.shape
     rh, rw = region.shape
     n0, n1 = fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)
-    # circular correlation of the zero-padded region with the reversed template: rows th-1..
-    # of the result are the valid part. The rows of both are transformed in one call (padded
-    # here: scipy's own padding costs more), then the columns of each; the template's zero rows
-    # are not transformed, and of the product only the valid rows are transformed back.
+    # Circular correlation of the zero-padded region with the reversed template. The rows of
+    # both are transformed in one call (padded here: scipy's own padding costs more) and laid
+    # out as one array: the region's n0 rows (it sits at their end, shifted down by d, which
+    # shifts the result by d) and then the template's n0, its zero rows never transformed.
+    # Then the columns of each, and of the product only the valid rows are transformed back.
+    # Each temporary is freed once used, so that few are alive at once: in a process that has
+    # freed no larger block, glibc hands the top of the heap back after each call and faults
+    # it in again on the next (w2=20, s=60: 449 page faults per call before, 162 now).
     rows = np.zeros((rh + th, n1))
     rows[:rh, :rw] = region
     rows[rh:, :tw] = t[::-1, ::-1]
     rowspec = fft.rfft(rows, axis=1)
-    prod = np.zeros((n0, rowspec.shape[1]), rowspec.dtype)
-    prod[:rh] = rowspec[:rh]
-    tspec = np.zeros_like(prod)
-    tspec[:th] = rowspec[rh:]
-    prod = fft.fft(prod, axis=0, overwrite_x=True)
-    prod *= fft.fft(tspec, axis=0, overwrite_x=True)
-    num = fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[th - 1:rh], n1, axis=1)
-    return kern.zncc_normalise(np.ascontiguousarray(num[:, tw - 1:rw]), tss, region,
-                               np.int64(th), np.int64(tw))
+    del rows
+    d = n0 - rh
+    spec = np.empty((2 * n0, rowspec.shape[1]), rowspec.dtype)
+    spec[:d] = 0
+    spec[d:n0 + th] = rowspec
+    spec[n0 + th:] = 0
+    del rowspec
+    prod = fft.fft(spec[:n0], axis=0, overwrite_x=True)
+    prod *= fft.fft(spec[n0:], axis=0, overwrite_x=True)
+    return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
+
+
+def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
+                     out: np.ndarray) -> None:
+    """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
+    correlations computed by FFT; the kernel normalises them."""
+    th, tw = t.shape
+    kern.zncc_normalise(_correlations_fft(t, region), np.int64(tw - 1), tss, region,
+                        np.int64(th), np.int64(tw), out)
 
 
 class MatchResult(NamedTuple):
@@ -261,10 +277,11 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     t = tv.reshape(2 * w2 + 1, 2 * w2 + 1)
     ny, nx = ymax - ymin + 1, xmax - xmin + 1
     kern = load("_match")
-    if ny * nx * t.size <= _DIRECT_MAX:
-        s = kern.zncc_search(t, tss, region, np.int64(ny), np.int64(nx))
+    s = np.empty((ny, nx))
+    if ny * region.shape[1] * t.size <= _DIRECT_MAX:
+        kern.zncc_search(t, tss, region, s)
     else:
-        s = _zncc_search_fft(kern, t, tss, region)
+        _zncc_search_fft(kern, t, tss, region, s)
     k = int(np.argmax(s.T))  # first maximum with dx slowest, as Release 2's loops
     j, i = divmod(k, ny)
     xm = np.array([xmin + j, ymin + i, s[i, j]], dtype=np.float64)
