@@ -27,7 +27,7 @@ kernels = [
 # every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so all builds (and the
 # plain Python) round alike.
 simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny', '_mono']
-avx512_kernels = ['_sepconv', '_morph', '_harris', '_rank', '_canny', '_mono']
+avx512_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny', '_mono']
 simd_builds = {}
 # No errno from sqrt: without it gcc guards each square root with a branch, which keeps the
 # loop scalar (the results are the same).
