@@ -182,18 +182,29 @@ def local_maxima(C, e, lower):
     n = C.shape[0]
     m = C.shape[1]
     g = max(e, 1)
+    w = max(m - 2 * g, 0)
+    # column offsets of the left neighbour, the pixel and the right neighbour, known >= 0
+    o0 = max(g - 1, 0)
+    o1 = max(g, 0)
+    o2 = max(g + 1, 0)
+    flag = np.zeros(w + 1, dtype=np.bool_)
     rows = np.zeros(0, dtype=np.int64)
     cols = np.zeros(0, dtype=np.int64)
     count = 0
     cap = 0
     for i in range(g, n - g):
-        for q in range(g, m - g):
-            v = C[i, q]
-            # & rather than and: no branch per comparison (each goes either way about half the
-            # time), one well-predicted branch per pixel
-            if ((v >= lower) & (v > C[i - 1, q - 1]) & (v > C[i - 1, q]) & (v > C[i - 1, q + 1])
-                    & (v > C[i, q - 1]) & (v > C[i, q + 1])
-                    & (v > C[i + 1, q - 1]) & (v > C[i + 1, q]) & (v > C[i + 1, q + 1])):
+        a = max(i - 1, 0)
+        b = max(i, 0)
+        c = max(i + 1, 0)
+        # the test of a whole row first (vectorised: & rather than and, no branch), then the
+        # few pixels that pass are collected
+        for x in range(w):
+            v = C[b, x + o1]
+            flag[x] = ((v >= lower) & (v > C[a, x + o0]) & (v > C[a, x + o1])
+                       & (v > C[a, x + o2]) & (v > C[b, x + o0]) & (v > C[b, x + o2])
+                       & (v > C[c, x + o0]) & (v > C[c, x + o1]) & (v > C[c, x + o2]))
+        for x in range(w):
+            if flag[x]:
                 if count == cap:
                     cap = 2 * cap + 1024
                     nr = np.zeros(cap, dtype=np.int64)
@@ -203,7 +214,7 @@ def local_maxima(C, e, lower):
                     rows = nr
                     cols = nc
                 rows[count] = i
-                cols[count] = q
+                cols[count] = x + g
                 count += 1
     return rows[:count].copy(), cols[:count].copy()
 

@@ -247,7 +247,10 @@ def _harris(im: Any, p: HarrisParams, kern: Any) -> tuple[RecordArray, np.ndarra
     if sep is not None and hasattr(kern, "harris_separable"):
         # the usual case (the default deriv is separable): one fused kernel, four passes
         kc, kr = (np.ascontiguousarray(v, dtype=np.float64) for v in sep)
-        C, ix2, iy2, ixy = (np.empty(planes.shape[:2]) for _ in range(4))
+        # the smoothed products in one block: four separate 512x512 arrays came back to the
+        # OS after each call and took ~2000 page faults (1.2 us each here) on the next
+        C = np.empty(planes.shape[:2])
+        ix2, iy2, ixy = np.empty((3,) + planes.shape[:2])
         kern.harris_separable(
             np.ascontiguousarray(np.moveaxis(planes, 2, 0)), kc, kr,
             np.ones(1) if g is None else np.ascontiguousarray(g), float(p.k), bool(p.harris),
@@ -271,9 +274,7 @@ def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.
     # strict local maxima over the 8 neighbours, at least edgegap from the image edge; those
     # below cmin would be dropped by the walk anyway, so they are not collected
     ys, xs = kern.local_maxima(C, np.int64(p.edgegap), float(p.cmin))
-    # column-major order of the candidates (MATLAB's find), then a stable sort by strength
-    order = np.lexsort((ys, xs))
-    xs, ys = xs[order], ys[order]
+    cs = C[ys, xs]
     nfeat = math.inf if p.nfeat is None else p.nfeat
     T = max(int(p.tiling), 1)
     rows, cols = _tile_edges(nr, T), _tile_edges(nc, T)
@@ -281,12 +282,22 @@ def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.
     for ti in range(T):
         for tj in range(T):
             m = (ys >= rows[ti]) & (ys < rows[ti + 1]) & (xs >= cols[tj]) & (xs < cols[tj + 1])
-            tx, ty = xs[m], ys[m]
+            tx, ty, tc = xs[m], ys[m], cs[m]
+            found = tx.size
+            # Release 2 walks the candidates strongest first and stops at the first weaker
+            # than cMinThresh times the strongest: only those above are ordered (a few % of
+            # them), in column-major order (MATLAB's find) and then stably by strength
+            cmax = tc.max() if found else 0.0
+            if cmax > 0:
+                ok = tc >= p.cMinThresh * cmax
+                tx, ty, tc = tx[ok], ty[ok], tc[ok]
+            order = np.lexsort((ty, tx))
+            tx, ty = tx[order], ty[order]
+            sel = _select_tile(kern, tx, ty, tc[order], nfeat, p, nr, nc)
             npix = (rows[ti + 1] - rows[ti]) * (cols[tj + 1] - cols[tj])
-            sel = _select_tile(kern, tx, ty, C[ty, tx], nfeat, p, nr, nc)
             where = f"tile ({ti},{tj}): " if T > 1 else ""
-            log.info("iharris: %s%d maxima >= cmin found (%.1f%%), %d added", where, tx.size,
-                     100.0 * tx.size / max(npix, 1), sel.size)
+            log.info("iharris: %s%d maxima >= cmin found (%.1f%%), %d added", where, found,
+                     100.0 * found / max(npix, 1), sel.size)
             keep.append(np.column_stack([tx[sel], ty[sel]]))
     xy = np.concatenate(keep) if keep else np.zeros((0, 2), dtype=np.int64)
     x = xy[:, 0].astype(np.int64)
@@ -298,18 +309,9 @@ def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.
 
 def _select_tile(kern: Any, x: np.ndarray, y: np.ndarray, c: np.ndarray, nfeat: float,
                  p: HarrisParams, nr: int, nc: int) -> np.ndarray:
-    """Indices into the tile's candidates of the corners accepted, strongest first."""
-    if c.size == 0:
-        return np.zeros(0, dtype=np.int64)
+    """Indices into the tile's candidates (all above the thresholds, in column-major order) of
+    the corners accepted, strongest first."""
     order = np.argsort(-c, kind="stable")
-    cs = c[order]
-    cmax = cs[0]
-    ok = cs >= p.cmin
-    if cmax > 0:
-        ok &= cs >= p.cMinThresh * cmax
-    # the walk stops at the first candidate that fails a threshold (they are sorted)
-    nok = int(np.argmin(ok)) if not ok.all() else ok.size
-    order = order[:nok]
     if p.distance > 0 and order.size:
         cell = max(int(math.ceil(p.distance)), 1)
         n = np.int64(min(nfeat, order.size))
