@@ -247,8 +247,8 @@ def _harris(im: Any, p: HarrisParams, kern: Any) -> tuple[RecordArray, np.ndarra
     if sep is not None and hasattr(kern, "harris_separable"):
         # the usual case (the default deriv is separable): one fused kernel, four passes
         kc, kr = (np.ascontiguousarray(v, dtype=np.float64) for v in sep)
-        # the smoothed products in one block: four separate 512x512 arrays came back to the
-        # OS after each call and took ~2000 page faults (1.2 us each here) on the next
+        # the smoothed products in one block: four separate 512x512 arrays went back to the
+        # OS after each call and cost ~2600 page faults (1.2 us each here) on the next
         C = np.empty(planes.shape[:2])
         ix2, iy2, ixy = np.empty((3,) + planes.shape[:2])
         kern.harris_separable(
