@@ -231,7 +231,7 @@ def test_subpixel_errors():
 
 
 def test_imatch_fft_path_agrees_with_direct(backend):
-    from mvt.matching.similarity import _DIRECT_MAX
+    from mvt.matching.similarity import _direct_is_quicker
 
     rng = np.random.default_rng(9)
     im = rng.random((200, 200)) * 255
@@ -239,7 +239,7 @@ def test_imatch_fft_path_agrees_with_direct(backend):
     t -= t.mean()
     region = np.ascontiguousarray(im[40:160, 30:150])
     ny, nx = 120 - 30, 120 - 30
-    assert ny * region.shape[1] * t.size > _DIRECT_MAX  # a search this large takes the FFT path
+    assert not _direct_is_quicker(ny, region.shape[1], t.size)  # a search this large: FFT
     k = load("_match", backend)
     tss = float((t * t).sum())
     direct = _direct(k, t, tss, region, ny, nx)
@@ -260,7 +260,7 @@ def test_imatch_fft_path_agrees_with_direct(backend):
 
 
 def test_imatch_fft_path_against_definition_with_a_large_mean():
-    from mvt.matching.similarity import _DIRECT_MAX
+    from mvt.matching.similarity import _direct_is_quicker
 
     # float data far from zero: the window sums swept down the region must not drift
     rng = np.random.default_rng(4)
@@ -268,7 +268,7 @@ def test_imatch_fft_path_against_definition_with_a_large_mean():
     im2 = np.roll(im, (5, -7), axis=(0, 1))
     x, y, w2, srch = 80, 75, 12, [-30, 33, -28, 29]
     xm, s = mvt.imatch(im, im2, x, y, w2, srch)
-    assert s.shape[0] * (s.shape[1] + 2 * w2) * (2 * w2 + 1) ** 2 > _DIRECT_MAX  # the FFT path
+    assert not _direct_is_quicker(s.shape[0], s.shape[1] + 2 * w2, (2 * w2 + 1) ** 2)  # FFT
     t = im[y - w2:y + w2 + 1, x - w2:x + w2 + 1]
     for i, dy in enumerate(range(-28, 30)):
         for j, dx in list(enumerate(range(-30, 34)))[i % 5::5]:

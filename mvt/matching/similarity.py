@@ -133,6 +133,11 @@ def isimilarity(im1: Any, im2: Any, c1: Any, c2: Any, w: int) -> float:
 _DIRECT_MAX = 3 << 18
 
 
+def _direct_is_quicker(ny: int, region_width: int, tsize: int) -> bool:
+    """Whether imatch sums ``ny`` rows of offsets directly rather than by FFT."""
+    return ny * region_width * tsize <= _DIRECT_MAX
+
+
 def _correlations_fft(t: np.ndarray, region: np.ndarray) -> np.ndarray:
     """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT
     (``num`` is ``(ny, n1)``, ``n1 >= rw`` the transform length: columns outside
@@ -278,7 +283,7 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     ny, nx = ymax - ymin + 1, xmax - xmin + 1
     kern = load("_match")
     s = np.empty((ny, nx))
-    if ny * region.shape[1] * t.size <= _DIRECT_MAX:
+    if _direct_is_quicker(ny, region.shape[1], t.size):
         kern.zncc_search(t, tss, region, s)
     else:
         _zncc_search_fft(kern, t, tss, region, s)
