@@ -32,16 +32,18 @@ def _cv2(lib):
 
 
 LIBS_MORPH = ["mvt", "cv2", "cv2-1t", "scipy", "skimage"]
+# imorph and iopen run on several threads (mvt.set_num_threads): also timed on one
+LIBS_THREADED = ["mvt", "mvt-1t", "cv2", "cv2-1t", "scipy", "skimage"]
 
 
-@pytest.mark.parametrize("lib", LIBS_MORPH)
+@pytest.mark.parametrize("lib", LIBS_THREADED)
 @pytest.mark.parametrize("sename", list(SES))
 @pytest.mark.parametrize("dtype", ["uint8", "float64"])
 def test_imorph_min(benchmark, images, dtype, sename, lib):
     im, se = images[dtype], SES[sename]
     fp = se > 0
     group = f"imorph min {sename} 2048 {dtype}"
-    if lib == "mvt":
+    if lib.startswith("mvt"):
         bench(benchmark, group, lib, mvt.imorph, im, se, "min")
     elif lib.startswith("cv2"):
         cv2 = _cv2(lib)
@@ -55,13 +57,13 @@ def test_imorph_min(benchmark, images, dtype, sename, lib):
         bench(benchmark, group, lib, skimage.morphology.erosion, im, fp)
 
 
-@pytest.mark.parametrize("lib", LIBS_MORPH)
+@pytest.mark.parametrize("lib", LIBS_THREADED)
 @pytest.mark.parametrize("sename", list(SES))
 def test_iopen(benchmark, images, sename, lib):
     im, se = images["uint8"], SES[sename]
     fp = se > 0
     group = f"iopen {sename} 2048 uint8"
-    if lib == "mvt":
+    if lib.startswith("mvt"):
         bench(benchmark, group, lib, mvt.iopen, im, se)
     elif lib.startswith("cv2"):
         cv2 = _cv2(lib)

@@ -1,8 +1,9 @@
 """Benchmarks side by side with OpenCV, scikit-image and SciPy (``make bench``).
 
 Convention: every benchmark of one comparison shares a ``group`` (function, size, dtype) and
-names its implementation in ``benchmark.extra_info["lib"]``: ``"mvt"``, ``"cv2"`` (default
-threads), ``"cv2-1t"`` (``cv2.setNumThreads(1)``), ``"scipy"``, ``"skimage"``. Use
+names its implementation in ``benchmark.extra_info["lib"]``: ``"mvt"``, ``"mvt-1t"``
+(``mvt.set_num_threads(1)``, for the functions that use threads), ``"cv2"`` (default threads),
+``"cv2-1t"`` (``cv2.setNumThreads(1)``), ``"scipy"``, ``"skimage"``. Use
 :func:`benchmarks.common.bench` in files named ``bench_<chapter>.py``::
 
     from benchmarks.common import bench
@@ -11,8 +12,9 @@ threads), ``"cv2-1t"`` (``cv2.setNumThreads(1)``), ``"scipy"``, ``"skimage"``. U
         bench(benchmark, "ismooth 512 uint8", "mvt", mvt.ismooth, camera512, 2)
 
 After the run a table of ratios ``median(mvt) / median(other)`` is printed per group (below 1.0:
-mvt is faster) and written to ``.benchmarks/ratios.json``. The machines are shared and noisy:
-quote the medians and ratios of one run.
+mvt is faster; ``mvt-1t`` is compared with the single-threaded others too) and written to
+``.benchmarks/ratios.json``. The machines are shared and noisy: quote the medians and ratios of
+one run.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+# the implementations that use one thread (what "mvt-1t" is compared with)
+_SINGLE_THREADED = ("cv2-1t", "scipy", "skimage")
 
 
 @pytest.fixture(scope="session")
@@ -59,18 +64,19 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     rows = []
     for group in sorted(medians):
         libs = medians[group]
-        if "mvt" not in libs:
-            continue
-        for lib, t in sorted(libs.items()):
-            if lib != "mvt":
-                rows.append({"group": group, "other": lib, "mvt_median_s": libs["mvt"],
-                             "other_median_s": t, "ratio": libs["mvt"] / t})
+        pairs = [("mvt", lib) for lib in sorted(libs) if lib != "mvt" and "mvt" in libs]
+        if "mvt-1t" in libs:
+            pairs += [("mvt-1t", lib) for lib in sorted(libs) if lib in _SINGLE_THREADED]
+        for ours, lib in pairs:
+            rows.append({"group": group, "mvt": ours, "other": lib, "mvt_median_s": libs[ours],
+                         "other_median_s": libs[lib], "ratio": libs[ours] / libs[lib]})
     if not rows:
         return
     tr = terminalreporter
     tr.section("mvt / other: ratio of medians (< 1 means mvt is faster)")
     for r in rows:
-        tr.write_line(f"{r['group']:<40} vs {r['other']:<8} mvt {r['mvt_median_s'] * 1e3:9.3f} ms"
+        tr.write_line(f"{r['group']:<34} {r['mvt']:>6} vs {r['other']:<8} "
+                      f"mvt {r['mvt_median_s'] * 1e3:9.3f} ms"
                       f"  other {r['other_median_s'] * 1e3:9.3f} ms  ratio {r['ratio']:6.2f}")
     out = Path(config.rootpath) / ".benchmarks" / "ratios.json"
     out.parent.mkdir(exist_ok=True)

@@ -8,7 +8,8 @@ outputs, errors) are in ``CONVENTIONS.md`` of the project.
 ``import mvt`` is cheap: each chapter's subpackage is imported on first use of one of its names.
 ``mvt.BACKEND`` says whether the compiled (``"pythran"``) or plain Python (``"python"``) kernels
 are in use, ``mvt.SIMD`` which compiled build (``"avx512"``, ``"avx2"`` or ``"baseline"``;
-``"none"``).
+``"none"``). ``mvt.set_num_threads(n)`` sets how many threads a kernel may use for one image
+(``mvt.get_num_threads()``; default ``MVT_NUM_THREADS`` or the processors available).
 """
 
 from __future__ import annotations
@@ -46,11 +47,14 @@ del _pkg, _names, _name
 _SUBPACKAGES = sorted(set(_SUBPACKAGE_OF.values()) | {"widgets"})
 _PRIVATE_MODULES = {"_data", "_kernels", "_records", "_util"}
 
-__all__ = sorted(_SUBPACKAGE_OF) + ["BACKEND", "SIMD"]
+# not functions of the manual: how the kernels run (mvt._kernels)
+_FROM_KERNELS = ("BACKEND", "SIMD", "get_num_threads", "set_num_threads")
+
+__all__ = sorted(_SUBPACKAGE_OF) + list(_FROM_KERNELS)
 
 
 def __getattr__(name: str) -> Any:
-    if name in ("BACKEND", "SIMD"):
+    if name in _FROM_KERNELS:
         from . import _kernels
 
         return getattr(_kernels, name)

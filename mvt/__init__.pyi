@@ -15,6 +15,8 @@ from . import multiview as multiview
 from . import patterns as patterns
 from . import segmentation as segmentation
 from . import widgets as widgets
+from ._kernels import get_num_threads as get_num_threads
+from ._kernels import set_num_threads as set_num_threads
 from .cameras import CameraParams as CameraParams
 from .cameras import camcald as camcald
 from .cameras import camcalp as camcalp

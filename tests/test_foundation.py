@@ -1,15 +1,19 @@
 """The shared pieces: argument checks (mvt._util), record collections (mvt._records),
-atomic writes and FormatError (mvt.io._format), data files (mvt._data)."""
+atomic writes and FormatError (mvt.io._format), data files (mvt._data), the kernels' threads
+(mvt._kernels)."""
 
 from __future__ import annotations
 
+import doctest
 import os
 import pickle
+import threading
 
 import numpy as np
 import pytest
 
 import mvt
+from mvt import _kernels
 from mvt._data import data_path
 from mvt._records import RecordArray
 from mvt._util import (
@@ -161,3 +165,79 @@ def test_validation_report_files(tmp_path):
     page = (tmp_path / "index.html").read_text()
     assert "FAIL" in page and "documented" in page and "2 comparisons, 1 passed, 1 failed" in page
     assert compare("h", "r", "i", np.zeros(2), np.zeros(3), 1.0).max_error == float("inf")
+
+
+@pytest.fixture
+def threads():
+    previous = mvt.get_num_threads()
+    yield
+    mvt.set_num_threads(previous)
+
+
+@pytest.mark.parametrize("rows, width, n, bands", [
+    (10, 1 << 17, 3, [(0, 3), (3, 6), (6, 10)]),
+    (10, 1 << 17, 1, [(0, 10)]),
+    (2, 1 << 17, 4, [(0, 1), (1, 2)]),              # no more bands than rows
+    (64, 1 << 12, 8, [(0, 32), (32, 64)]),          # each band at least 2**17 pixels
+    (100, 1000, 8, [(0, 100)]),                     # too small for two
+])
+def test_run_bands_covers_the_rows_once_in_threads(threads, rows, width, n, bands):
+    mvt.set_num_threads(n)
+    seen = []
+    lock = threading.Lock()
+
+    def body(y0, y1):
+        with lock:
+            seen.append((y0, y1, threading.current_thread()))  # kept: never reused
+
+    _kernels.run_bands(body, rows, width)
+    assert sorted(b[:2] for b in seen) == bands
+    assert len({b[2] for b in seen}) == len(bands)
+    assert (0, bands[0][1], threading.current_thread()) in seen  # the first band in the caller
+
+
+def test_run_bands_raises_what_a_band_raised(threads):
+    mvt.set_num_threads(2)
+
+    def body(y0, y1):
+        if y0 > 0:
+            raise ZeroDivisionError(f"band {y0}")
+
+    with pytest.raises(ZeroDivisionError, match="band 5"):
+        _kernels.run_bands(body, 10, 1 << 17)
+
+
+def test_set_num_threads(threads, monkeypatch):
+    assert mvt.set_num_threads(3) >= 1
+    assert mvt.set_num_threads(np.int64(2)) == 3
+    assert mvt.get_num_threads() == 2
+    monkeypatch.setenv("MVT_NUM_THREADS", "5")
+    assert mvt.set_num_threads(None) == 2
+    assert mvt.get_num_threads() == 5
+    monkeypatch.delenv("MVT_NUM_THREADS")
+    mvt.set_num_threads(None)
+    assert mvt.get_num_threads() == len(os.sched_getaffinity(0))
+
+
+@pytest.mark.parametrize("n, exc, words", [
+    ("2", TypeError, "set_num_threads: argument 'n' must be an integer or None, got str"),
+    (2.0, TypeError, "got float"),
+    (True, TypeError, "got bool"),
+    (0, ValueError, "set_num_threads: argument 'n' must be at least 1, got 0"),
+])
+def test_set_num_threads_errors(threads, n, exc, words):
+    with pytest.raises(exc, match=words):
+        mvt.set_num_threads(n)
+
+
+@pytest.mark.parametrize("text", ["0", "-1", "two", "1.5"])
+def test_bad_num_threads_variable(threads, monkeypatch, text):
+    monkeypatch.setenv("MVT_NUM_THREADS", text)
+    words = f"mvt: MVT_NUM_THREADS must be a positive integer, got '{text}'"
+    with pytest.raises(ValueError, match=words):
+        mvt.set_num_threads(None)
+
+
+def test_kernels_doctests(threads):
+    result = doctest.testmod(_kernels)
+    assert result.attempted >= 3 and result.failed == 0

@@ -209,6 +209,30 @@ def test_imorph_in_bands_of_rows_matches_brute_force(backend, name, edge, monkey
                                           brute(im, se, f, edge, dtype))
 
 
+@pytest.mark.parametrize("edge", EDGES)
+@pytest.mark.parametrize("name", ["circle2", "asym", "ones3", "row5", "big9", "annulus"])
+def test_imorph_in_threads_matches_brute_force(backend, name, edge, monkeypatch):
+    # Bands of output rows on 3 threads (bands of any size allowed here), also with the element
+    # cut into bands of its rows, and down the columns for the tall rectangle.
+    from mvt import _kernels
+
+    se = SES[name]
+    if not usable(se, edge, (23, 17)):
+        pytest.skip("window can miss the image")
+    monkeypatch.setattr(_kernels, "_MIN_BAND_PIXELS", 1)
+    previous = mvt.set_num_threads(3)
+    try:
+        for ring in (morph._RING_BYTES, 30 * 8 + 1):
+            monkeypatch.setattr(morph, "_RING_BYTES", ring)
+            for dtype in (np.uint8, np.float64):
+                im = image(dtype, (23, 17), seed=3)
+                for op, f in (("min", np.min), ("max", np.max)):
+                    np.testing.assert_array_equal(_imorph(im, se, op, edge, backend),
+                                                  brute(im, se, f, edge, dtype))
+    finally:
+        mvt.set_num_threads(previous)
+
+
 def test_bands_skip_rows_that_are_all_off(monkeypatch):
     se = parse_se(np.array([[1, 1], [0, 0], [0, 1]]), "t")
     assert [(i0, i1) for i0, i1, _ in morph._bands(se, 10, 1)] == [(0, 3)]

@@ -57,7 +57,7 @@ def test_stub_lists_the_same_names():
     tree = ast.parse((ROOT / "mvt" / "__init__.pyi").read_text())
     stub = {a.asname or a.name for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)
             and node.level == 1 and node.module for a in node.names}
-    assert stub == set(mvt._SUBPACKAGE_OF)
+    assert stub == set(mvt._SUBPACKAGE_OF) | {"get_num_threads", "set_num_threads"}
 
 
 def test_each_name_lives_in_its_subpackage():

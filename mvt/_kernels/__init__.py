@@ -19,6 +19,12 @@ kernels. Every build gives the same numbers (no fused multiply-adds), only faste
 
 Kernels do not check bounds when compiled: a kernel is only ever called by a wrapper that has
 validated and normalised its arguments (dtype, contiguity, shape, index ranges).
+
+Compiled kernels release the GIL, so a wrapper may run one on bands of output rows at once
+(:func:`run_bands`), on up to :func:`get_num_threads` threads: by default the processors this
+process may use, or ``MVT_NUM_THREADS``; :func:`set_num_threads` changes it. Only kernels whose
+every output value is computed the same way whatever the band are run so: the result does not
+depend on the number of threads.
 """
 
 from __future__ import annotations
@@ -26,10 +32,14 @@ from __future__ import annotations
 import functools
 import importlib
 import importlib.machinery
+import operator
 import os
+import threading
+from collections.abc import Callable
 from types import ModuleType
 
-__all__ = ["BACKEND", "BACKENDS", "SIMD", "load"]
+__all__ = ["BACKEND", "BACKENDS", "SIMD", "get_num_threads", "load", "run_bands",
+           "set_num_threads"]
 
 # the names load() takes
 BACKENDS = ("pythran", "pythran-avx2", "pythran-baseline", "python")
@@ -133,3 +143,118 @@ def _decide_simd() -> str:
 
 
 SIMD: str = _decide_simd()
+
+
+# A band of fewer output pixels than this is not worth a thread of its own (starting and joining
+# one costs ~0.1 ms here; a 512x256 band of imorph float64 5x5 takes ~0.4 ms).
+_MIN_BAND_PIXELS = 1 << 17
+_num_threads: int | None = None  # None: the default, decided on first use
+
+
+def _default_threads() -> int:
+    text = os.environ.get("MVT_NUM_THREADS", "").strip()
+    if text:
+        if not text.isdigit() or int(text) < 1:
+            raise ValueError(f"mvt: MVT_NUM_THREADS must be a positive integer, got {text!r}")
+        return int(text)
+    try:
+        return max(len(os.sched_getaffinity(0)), 1)
+    except (AttributeError, OSError):  # no sched_getaffinity (macOS, Windows)
+        return os.cpu_count() or 1
+
+
+def get_num_threads() -> int:
+    """The number of threads a kernel may use for one image.
+
+    By default the number of processors this process may run on (``os.sched_getaffinity``),
+    or ``MVT_NUM_THREADS`` if that is set; :func:`set_num_threads` changes it.
+
+    Examples
+    --------
+    >>> import mvt
+    >>> previous = mvt.set_num_threads(1)
+    >>> mvt.get_num_threads()
+    1
+    >>> _ = mvt.set_num_threads(previous)
+    """
+    global _num_threads
+    if _num_threads is None:
+        _num_threads = _default_threads()
+    return _num_threads
+
+
+def set_num_threads(n: int | None) -> int:
+    """Let the kernels use up to ``n`` threads for one image; return the previous number.
+
+    Parameters
+    ----------
+    n : int or None
+        A positive number of threads, or None for the default (``MVT_NUM_THREADS`` or the
+        processors available). 1 runs everything in the calling thread.
+
+    Returns
+    -------
+    int
+        The number in force before, so that it can be restored.
+
+    Raises
+    ------
+    TypeError
+        If ``n`` is not an integer or None.
+    ValueError
+        If ``n`` is less than 1.
+
+    Notes
+    -----
+    The functions that use several threads (``imorph``, ``iopen``, ``iclose``) split the output
+    rows into bands, one per thread, each computed exactly as in one thread: the results are
+    the same for any number. Each band has at least 2**17 output pixels, so smaller
+    images use one thread.
+    """
+    global _num_threads
+    previous = get_num_threads()
+    if n is None:
+        _num_threads = _default_threads()
+        return previous
+    if isinstance(n, bool):
+        raise TypeError("set_num_threads: argument 'n' must be an integer or None, got bool")
+    try:
+        n = operator.index(n)
+    except TypeError:
+        raise TypeError(f"set_num_threads: argument 'n' must be an integer or None, "
+                        f"got {type(n).__name__}") from None
+    if n < 1:
+        raise ValueError(f"set_num_threads: argument 'n' must be at least 1, got {n}")
+    _num_threads = n
+    return previous
+
+
+def run_bands(body: Callable[[int, int], None], rows: int, width: int) -> None:
+    """Call ``body(y0, y1)`` on bands of ``range(rows)`` that cover it once, in threads.
+
+    ``body`` computes output rows ``y0:y1`` (of ``width`` pixels each), writing only those;
+    it must be safe to call at once from several threads. The calling thread does the first
+    band; an exception in any band is raised here once all have ended.
+    """
+    n = min(get_num_threads(), rows * width // _MIN_BAND_PIXELS, rows)
+    if n <= 1:
+        body(0, rows)
+        return
+    edges = [rows * i // n for i in range(n + 1)]
+    errors: list[BaseException] = []
+
+    def band(y0: int, y1: int) -> None:
+        try:
+            body(y0, y1)
+        except BaseException as e:  # re-raised in the calling thread
+            errors.append(e)
+
+    workers = [threading.Thread(target=band, args=(edges[i], edges[i + 1]), daemon=True)
+               for i in range(1, n)]
+    for w in workers:
+        w.start()
+    band(edges[0], edges[1])
+    for w in workers:
+        w.join()
+    if errors:
+        raise errors[0]

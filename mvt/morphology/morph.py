@@ -145,7 +145,7 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
     """The windowed minimum (or maximum) of one 2-D C-contiguous working plane; 'none'
     excludes outside pixels. A maximum is ``reverse(min(reverse(a)))``, the kernel reversing
     each row it reads and writes (:func:`_reversal`)."""
-    from .._kernels import load
+    from .._kernels import load, run_bands
 
     k = load("_morph", backend)
     hout, wout = out_shape(work.shape, se, edge, func)
@@ -153,22 +153,33 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
     rowmap, left, right = pad_maps(work.shape, se, edge)
     fills = np.array([_bottom(dt) if maximum else _top(dt), _reversal(dt)], dt)
     n, m = se.shape
+    # Each output row depends only on its window's padded rows, so bands of output rows are
+    # computed apart, on several threads, with the same result.
     if se.is_rectangle and n >= _TALL:
         # along the rows (the result still reversed for a maximum), then down the columns
         plan, runs, nh = _kernel_runs(np.array([[0, 0, m]], np.int64))
         rows = np.empty((rowmap.size, wout), dt)
-        k.min_runs(work, rowmap, left, right, fills, maximum, False, False, plan, runs, nh, rows)
         out = np.empty((hout, wout), dt)
-        k.min_cols(rows, n, out)
+
+        def tall(y0: int, y1: int) -> None:
+            k.min_runs(work, rowmap[y0:y1], left, right, fills, maximum, False, False, plan,
+                       runs, nh, rows[y0:y1])
+
+        run_bands(tall, rowmap.size, wout)
+        run_bands(lambda y0, y1: k.min_cols(rows[y0:y1 + n - 1], n, out[y0:y1]), hout, wout)
         if maximum:
             _reverse_inplace(out)
         return out
     out = np.empty((hout, wout), dt)
-    bands = _bands(se, left.size + work.shape[1] + right.size, dt.itemsize)
-    for b, (i0, i1, band) in enumerate(bands):
-        plan, runs, nh = _kernel_runs(band)
-        k.min_runs(work, rowmap[i0:i1 + hout - 1], left, right, fills, maximum,
-                   maximum and b == len(bands) - 1, b > 0, plan, runs, nh, out)
+    bands = [(i0, i1, *_kernel_runs(band))
+             for i0, i1, band in _bands(se, left.size + work.shape[1] + right.size, dt.itemsize)]
+
+    def rows_of(y0: int, y1: int) -> None:
+        for b, (i0, i1, plan, runs, nh) in enumerate(bands):
+            k.min_runs(work, rowmap[y0 + i0:y1 + i1 - 1], left, right, fills, maximum,
+                       maximum and b == len(bands) - 1, b > 0, plan, runs, nh, out[y0:y1])
+
+    run_bands(rows_of, hout, wout)
     if edge == "none" and not se.origin_on:
         # A window may then miss the image entirely: refuse rather than invent a value.
         check_not_empty(work.shape, se, func)
@@ -271,6 +282,10 @@ def imorph(im: Any, se: Any, op: str, edge: str = "border") -> np.ndarray:
     ``grey_dilation`` (mode ``'nearest'``) of a symmetric footprint, and ``cv2.erode`` /
     ``cv2.dilate`` with ``BORDER_REPLICATE``.
 
+    An image of 2**18 output pixels or more is computed in bands of rows on up to
+    ``mvt.get_num_threads()`` threads (``mvt.set_num_threads``, ``MVT_NUM_THREADS``); the
+    result does not depend on the number.
+
     References
     ----------
     Machine Vision Toolbox Release 2 manual, imorph.
@@ -341,6 +356,7 @@ def iopen(im: Any, se: Any = None, N: int = 1, *, edge: str = "border") -> np.nd
     The dilations use ``se`` reflected through its origin, which makes the result a true
     opening (the same as ``scipy.ndimage.grey_opening`` and ``cv2.morphologyEx(MORPH_OPEN)``);
     for the usual symmetric elements this is exactly Release 2's "imorph 'min' then 'max'".
+    Large images use several threads, as in :func:`imorph`.
 
     References
     ----------
@@ -386,7 +402,8 @@ def iclose(im: Any, se: Any = None, N: int = 1, *, edge: str = "border") -> np.n
     Notes
     -----
     The erosions use ``se`` reflected through its origin (a true closing, as
-    ``scipy.ndimage.grey_closing``); the same as Release 2 for symmetric elements.
+    ``scipy.ndimage.grey_closing``); the same as Release 2 for symmetric elements. Large
+    images use several threads, as in :func:`imorph`.
 
     References
     ----------
