@@ -35,10 +35,12 @@ def image_u8(request, camera512, camera2048):
 
 # ---------------------------------------------------------------- ismooth
 LIBS = ["mvt", "cv2", "cv2-1t", "scipy", "skimage"]
+# ismooth and ipyramid run on several threads (mvt.set_num_threads): also timed on one
+LIBS_THREADED = ["mvt", "mvt-1t", *LIBS[1:]]
 
 
 def _ismooth_impl(lib):
-    if lib == "mvt":
+    if lib.startswith("mvt"):
         return lambda im: mvt.ismooth(im, SIGMA)
     if lib in ("cv2", "cv2-1t"):
         return lambda im: cv2.GaussianBlur(im, (2 * W + 1, 2 * W + 1), SIGMA,
@@ -52,7 +54,7 @@ def _ismooth_impl(lib):
                                preserve_range=True)
 
 
-@pytest.mark.parametrize("lib", LIBS)
+@pytest.mark.parametrize("lib", LIBS_THREADED)
 def test_ismooth(benchmark, image, lib):
     name, im = image
     bench(benchmark, f"ismooth sigma=2 {name}", lib, _ismooth_impl(lib), im)
@@ -138,10 +140,10 @@ def _pyramid_skimage(im):
     return list(pyramid_gaussian(im, sigma=1.0, preserve_range=True))
 
 
-@pytest.mark.parametrize("lib", LIBS)
+@pytest.mark.parametrize("lib", LIBS_THREADED)
 def test_ipyramid(benchmark, image_u8, lib):
     name, im = image_u8
-    f = {"mvt": mvt.ipyramid, "cv2": _pyramid_cv2, "cv2-1t": _pyramid_cv2,
+    f = {"mvt": mvt.ipyramid, "mvt-1t": mvt.ipyramid, "cv2": _pyramid_cv2, "cv2-1t": _pyramid_cv2,
          "scipy": _pyramid_scipy, "skimage": _pyramid_skimage}[lib]
     bench(benchmark, f"ipyramid to 1x1 {name}", lib, f, im)
 

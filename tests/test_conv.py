@@ -58,18 +58,20 @@ def test_sepconv_kernel_matches_matlab_crop(backend, shape, klens):
     rep = _replicate_reference(im, kc, kr)
     k, py = load("_sepconv", backend), load("_sepconv", "python")
 
-    def run(kern, replicate, step):
+    def run(kern, replicate, step, nbands=1):
+        # in bands of output rows, each from its first row yo0 on, as the threads do
         out = np.zeros((-(-shape[0] // step), -(-shape[1] // step)))
-        kern.sepconv(im, kc, kr, replicate, step, out)
+        edges = np.linspace(0, out.shape[0], nbands + 1).astype(int)
+        for y0, y1 in zip(edges[:-1], edges[1:], strict=True):
+            kern.sepconv(im, kc, kr, replicate, step, int(y0), out[y0:y1])
         return out
 
     for step in (1, 2, 3):
-        out = run(k, 0, step)
-        np.testing.assert_allclose(out, zero[::step, ::step], atol=1e-12)
-        np.testing.assert_array_equal(out, run(py, 0, step))
-        out = run(k, 1, step)
-        np.testing.assert_allclose(out, rep[::step, ::step], atol=1e-12)
-        np.testing.assert_array_equal(out, run(py, 1, step))
+        for replicate, ref in ((0, zero), (1, rep)):
+            out = run(k, replicate, step)
+            np.testing.assert_allclose(out, ref[::step, ::step], atol=1e-12)
+            np.testing.assert_array_equal(out, run(py, replicate, step))
+            np.testing.assert_array_equal(out, run(k, replicate, step, 3))
 
 
 @pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.float64, np.int16, bool])

@@ -184,6 +184,23 @@ def test_ipyramid_manual_example_to_1x1(camera):
     assert sum(q.shape[1] for q in p5[:5]) == 992
 
 
+def test_ismooth_and_ipyramid_in_threads_are_the_same(camera, monkeypatch):
+    # bands of output rows on 3 threads (bands of any size allowed here): the same sums
+    from mvt import _kernels
+
+    im = camera[:61, :45]
+    one = mvt.set_num_threads(1)
+    try:
+        smooth, pyramid = mvt.ismooth(im, 2), mvt.ipyramid(im.astype(np.float32))
+        monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
+        mvt.set_num_threads(3)
+        np.testing.assert_array_equal(mvt.ismooth(im, 2), smooth)
+        for got, want in zip(mvt.ipyramid(im.astype(np.float32)), pyramid, strict=True):
+            np.testing.assert_array_equal(got, want)
+    finally:
+        mvt.set_num_threads(one)
+
+
 def test_ipyramid_levels_are_smooth_then_decimate():
     rng = np.random.default_rng(4)
     im = rng.random((13, 10))

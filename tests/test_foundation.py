@@ -174,14 +174,14 @@ def threads():
     mvt.set_num_threads(previous)
 
 
-@pytest.mark.parametrize("rows, width, n, bands", [
-    (10, 1 << 17, 3, [(0, 3), (3, 6), (6, 10)]),
-    (10, 1 << 17, 1, [(0, 10)]),
-    (2, 1 << 17, 4, [(0, 1), (1, 2)]),              # no more bands than rows
-    (64, 1 << 12, 8, [(0, 32), (32, 64)]),          # each band at least 2**17 pixels
-    (100, 1000, 8, [(0, 100)]),                     # too small for two
+@pytest.mark.parametrize("rows, ns, n, bands", [
+    (10, 5.0, 3, [(0, 3), (3, 6), (6, 10)]),
+    (10, 5.0, 1, [(0, 10)]),
+    (2, 5.0, 4, [(0, 1), (1, 2)]),              # no more bands than rows
+    (64, 0.1, 8, [(0, 64)]),                    # 0.64 ms: too little for two bands
+    (64, 0.2, 8, [(0, 32), (32, 64)]),          # each band at least 0.5 ms
 ])
-def test_run_bands_covers_the_rows_once_in_threads(threads, rows, width, n, bands):
+def test_run_bands_covers_the_rows_once_in_threads(threads, rows, ns, n, bands):
     mvt.set_num_threads(n)
     seen = []
     lock = threading.Lock()
@@ -190,7 +190,7 @@ def test_run_bands_covers_the_rows_once_in_threads(threads, rows, width, n, band
         with lock:
             seen.append((y0, y1, threading.current_thread()))  # kept: never reused
 
-    _kernels.run_bands(body, rows, width)
+    _kernels.run_bands(body, rows, 100_000, ns)
     assert sorted(b[:2] for b in seen) == bands
     assert len({b[2] for b in seen}) == len(bands)
     assert (0, bands[0][1], threading.current_thread()) in seen  # the first band in the caller
@@ -204,7 +204,7 @@ def test_run_bands_raises_what_a_band_raised(threads):
             raise ZeroDivisionError(f"band {y0}")
 
     with pytest.raises(ZeroDivisionError, match="band 5"):
-        _kernels.run_bands(body, 10, 1 << 17)
+        _kernels.run_bands(body, 10, 100_000, 5.0)
 
 
 def test_set_num_threads(threads, monkeypatch):

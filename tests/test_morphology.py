@@ -219,7 +219,7 @@ def test_imorph_in_threads_matches_brute_force(backend, name, edge, monkeypatch)
     se = SES[name]
     if not usable(se, edge, (23, 17)):
         pytest.skip("window can miss the image")
-    monkeypatch.setattr(_kernels, "_MIN_BAND_PIXELS", 1)
+    monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
     previous = mvt.set_num_threads(3)
     try:
         for ring in (morph._RING_BYTES, 30 * 8 + 1):

@@ -145,9 +145,10 @@ def _decide_simd() -> str:
 SIMD: str = _decide_simd()
 
 
-# A band of fewer output pixels than this is not worth a thread of its own (starting and joining
-# one costs ~0.1 ms here; a 512x256 band of imorph float64 5x5 takes ~0.4 ms).
-_MIN_BAND_PIXELS = 1 << 17
+# A band is given at least this much work (ns, as the caller estimates it): a thread costs ~40 us
+# to start and join here, and one that starts on the other core finds its half of the image in
+# none of its caches, so below ~0.5 ms a band is quicker done in the calling thread.
+_MIN_BAND_NS = 500_000
 _num_threads: int | None = None  # None: the default, decided on first use
 
 
@@ -206,10 +207,11 @@ def set_num_threads(n: int | None) -> int:
 
     Notes
     -----
-    The functions that use several threads (``imorph``, ``iopen``, ``iclose``) split the output
-    rows into bands, one per thread, each computed exactly as in one thread: the results are
-    the same for any number. Each band has at least 2**17 output pixels, so smaller
-    images use one thread.
+    The functions that use several threads (``imorph``, ``iopen``, ``iclose``, ``ismooth``,
+    ``ishrink``, ``ipyramid``) split the output rows into bands, one per thread, each computed
+    exactly as in one thread: the results are the same for any number. Each band gets about
+    0.5 ms of work or more, so small images (below ~800x800 for ``ismooth(im, 2)``) use one
+    thread.
     """
     global _num_threads
     previous = get_num_threads()
@@ -229,14 +231,17 @@ def set_num_threads(n: int | None) -> int:
     return previous
 
 
-def run_bands(body: Callable[[int, int], None], rows: int, width: int) -> None:
+def run_bands(body: Callable[[int, int], None], rows: int, width: int,
+              ns_per_pixel: float) -> None:
     """Call ``body(y0, y1)`` on bands of ``range(rows)`` that cover it once, in threads.
 
     ``body`` computes output rows ``y0:y1`` (of ``width`` pixels each), writing only those;
-    it must be safe to call at once from several threads. The calling thread does the first
-    band; an exception in any band is raised here once all have ended.
+    it must be safe to call at once from several threads. ``ns_per_pixel`` is the caller's
+    estimate of its time per output pixel in one thread, so that each band gets at least
+    ~0.5 ms of work. The calling thread does the first band; an exception in any band is
+    raised here once all have ended.
     """
-    n = min(get_num_threads(), rows * width // _MIN_BAND_PIXELS, rows)
+    n = min(get_num_threads(), int(rows * width * ns_per_pixel) // _MIN_BAND_NS, rows)
     if n <= 1:
         body(0, rows)
         return

@@ -11,20 +11,22 @@ every tap of the row kernel runs over the whole output row; three taps are summe
 value is 0 (``replicate == 0``) or the nearest border pixel (``replicate != 0``). Only rows and
 columns ``0, step, 2 step, ...`` are computed (decimation for ipyramid/ishrink).
 
-The wrapper passes a C-contiguous 2-D image with H, W >= 1, 1-D kernels of length >= 1,
-step >= 1, and ``out``, zeros of shape ``(ceil(H / step), ceil(W / step))``: allocated by NumPy,
-which puts a large array on huge pages (one allocated here faults every 4 KiB: a fresh 2048x2048
-float64 array costs ~14 ms against ~5.5 ms).
+``out`` holds the output rows from ``yo0`` on (a band of the whole result: the wrappers run
+bands on several threads). The wrapper passes a C-contiguous 2-D image with H, W >= 1, 1-D
+kernels of length >= 1, step >= 1, ``yo0 >= 0`` and ``out``, zeros of shape ``(n, ceil(W /
+step))`` with ``yo0 + n <= ceil(H / step)``, allocated by NumPy, which puts a large array on
+huge pages (one allocated here faults every 4 KiB: a fresh 2048x2048 float64 array costs ~14 ms
+against ~5.5 ms).
 """
 
 import numpy as np
 
 
-#pythran export sepconv(float64[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
-#pythran export sepconv(uint8[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
-#pythran export sepconv(uint16[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
-#pythran export sepconv(float32[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
-def sepconv(im, kcol, krow, replicate, step, out):
+#pythran export sepconv(float64[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
+#pythran export sepconv(uint8[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
+#pythran export sepconv(uint16[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
+#pythran export sepconv(float32[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
+def sepconv(im, kcol, krow, replicate, step, yo0, out):
     h, w = im.shape
     nc = kcol.shape[0]
     nr = krow.shape[0]
@@ -36,7 +38,7 @@ def sepconv(im, kcol, krow, replicate, step, out):
     pl = max(nr - 1 - rr, 0)
     buf = np.zeros(w + nr - 1)
     for yo in range(ho):
-        y = yo * step
+        y = (yo0 + yo) * step
         for x in range(w):
             buf[pl + x] = 0.0
         # Three taps per pass over the row where their rows are all inside the image (or

@@ -42,16 +42,24 @@ def kernel_input(im: np.ndarray) -> np.ndarray:
     return im if im.dtype in _KERNEL_DTYPES else im.astype(np.float64)
 
 
+def sepconv_cost(ncol: int, nrow: int, step: int) -> float:
+    """The time of the ``_sepconv`` kernel per output pixel, in ns (measured here: 0.12 ns per
+    multiply-add, for every dtype; with ``step`` the column pass runs over ``step`` times the
+    output width), for :func:`mvt._kernels.run_bands`."""
+    return 0.12 * (ncol * step + nrow)
+
+
 def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: bool = False,
               step: int = 1, backend: str | None = None) -> np.ndarray:
     """``conv2(kcol, krow, im, 'same')`` on every plane, keeping rows and columns ``::step``.
 
     The compiled kernel ``mvt/_kernels/_sepconv.py`` does both 1-D passes row by row with a
-    one-row buffer. ``replicate`` extends the image by its border pixels instead of zeros.
-    ``im`` is ``(H, W)`` or ``(H, W, P)`` of any real dtype (read as :func:`kernel_input`
-    says); the result is float64. Callers validate.
+    one-row buffer, on bands of output rows in threads (the same sums whatever the bands).
+    ``replicate`` extends the image by its border pixels instead of zeros. ``im`` is ``(H, W)``
+    or ``(H, W, P)`` of any real dtype (read as :func:`kernel_input` says); the result is
+    float64. Callers validate.
     """
-    from .._kernels import load
+    from .._kernels import load, run_bands
 
     kernel = load("_sepconv", backend)
     kcol = np.ascontiguousarray(kcol, dtype=np.float64).ravel()
@@ -60,8 +68,10 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
     flag, step = int(bool(replicate)), int(step)
 
     def one(plane: np.ndarray) -> np.ndarray:
+        plane = np.ascontiguousarray(plane)
         out = np.zeros((-(-plane.shape[0] // step), -(-plane.shape[1] // step)))
-        kernel.sepconv(np.ascontiguousarray(plane), kcol, krow, flag, step, out)
+        run_bands(lambda y0, y1: kernel.sepconv(plane, kcol, krow, flag, step, y0, out[y0:y1]),
+                  *out.shape, sepconv_cost(kcol.size, krow.size, step))
         return out
 
     if im.ndim == 2:

@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._util import check_image, check_int, check_real, describe
-from ._conv import conv2, kernel_input, separable
+from ._conv import conv2, kernel_input, separable, sepconv_cost
 
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
 
@@ -76,8 +76,9 @@ def ismooth(im: Any, sigma: float) -> np.ndarray:
     -----
     The kernel is separable, ``kgauss(sigma) == outer(g, g)``, so the filter runs as a column pass
     and a row pass with the 1-D factor ``g``: ``2(2w+1)`` instead of ``(2w+1)**2`` multiplications
-    per pixel, in one compiled sweep (``mvt/_kernels/_sepconv.py``) with a one-row buffer. It
-    equals ``scipy.ndimage.convolve(im, mvt.kgauss(sigma), mode='constant')`` to rounding
+    per pixel, in one compiled sweep (``mvt/_kernels/_sepconv.py``) with a one-row buffer, on
+    several threads for a large image (``mvt.set_num_threads``; the same result). It equals
+    ``scipy.ndimage.convolve(im, mvt.kgauss(sigma), mode='constant')`` to rounding
     (``validation/checks/filters.py``).
 
     References
@@ -332,7 +333,7 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     if N is None:
         N = math.ceil(math.log2(max(im.shape[0], im.shape[1])))
     N = check_int(N, "ipyramid", "N", min=0)
-    from .._kernels import load
+    from .._kernels import load, run_bands
 
     kernel = load("_sepconv")
     g = _gauss1d(sigma)
@@ -343,7 +344,8 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
         out = []
         for _ in range(N):
             level = np.zeros(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2))
-            kernel.sepconv(plane, g, g, 0, 2, level)
+            run_bands(lambda y0, y1, p=plane, q=level: kernel.sepconv(p, g, g, 0, 2, y0, q[y0:y1]),
+                      *level.shape, sepconv_cost(g.size, g.size, 2))
             out.append(level)
             plane = level
         return out

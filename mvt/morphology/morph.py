@@ -140,6 +140,12 @@ def _bands(se: SE, width: int, itemsize: int) -> list[tuple[int, int, np.ndarray
     return bands
 
 
+def _pass_ns(dt: np.dtype) -> float:
+    """The time of one of ``min_runs``' passes over a row, per pixel, in ns (measured here:
+    ~0.36 ns for float64, in proportion to the size of a sample), for ``run_bands``."""
+    return 0.045 * dt.itemsize
+
+
 def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: str,
                maximum: bool = False) -> np.ndarray:
     """The windowed minimum (or maximum) of one 2-D C-contiguous working plane; 'none'
@@ -165,8 +171,9 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
             k.min_runs(work, rowmap[y0:y1], left, right, fills, maximum, False, False, plan,
                        runs, nh, rows[y0:y1])
 
-        run_bands(tall, rowmap.size, wout)
-        run_bands(lambda y0, y1: k.min_cols(rows[y0:y1 + n - 1], n, out[y0:y1]), hout, wout)
+        run_bands(tall, rowmap.size, wout, _pass_ns(dt) * (2 + len(plan)))
+        run_bands(lambda y0, y1: k.min_cols(rows[y0:y1 + n - 1], n, out[y0:y1]), hout, wout,
+                  _pass_ns(dt) * 4)
         if maximum:
             _reverse_inplace(out)
         return out
@@ -179,7 +186,8 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
             k.min_runs(work, rowmap[y0 + i0:y1 + i1 - 1], left, right, fills, maximum,
                        maximum and b == len(bands) - 1, b > 0, plan, runs, nh, out[y0:y1])
 
-    run_bands(rows_of, hout, wout)
+    passes = sum(1 + len(plan) + (len(runs) + 1) // 2 for _, _, plan, runs, _ in bands)
+    run_bands(rows_of, hout, wout, _pass_ns(dt) * passes)
     if edge == "none" and not se.origin_on:
         # A window may then miss the image entirely: refuse rather than invent a value.
         check_not_empty(work.shape, se, func)
