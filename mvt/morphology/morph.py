@@ -290,9 +290,9 @@ def imorph(im: Any, se: Any, op: str, edge: str = "border") -> np.ndarray:
     ``grey_dilation`` (mode ``'nearest'``) of a symmetric footprint, and ``cv2.erode`` /
     ``cv2.dilate`` with ``BORDER_REPLICATE``.
 
-    An image of 2**18 output pixels or more is computed in bands of rows on up to
-    ``mvt.get_num_threads()`` threads (``mvt.set_num_threads``, ``MVT_NUM_THREADS``); the
-    result does not depend on the number.
+    A large image (from ~750x750 for float64 and a 5x5 element, ~2100x2100 for uint8) is
+    computed in bands of rows on up to ``mvt.get_num_threads()`` threads
+    (``mvt.set_num_threads``, ``MVT_NUM_THREADS``); the result does not depend on the number.
 
     References
     ----------
