@@ -35,7 +35,7 @@ def image_u8(request, camera512, camera2048):
 
 # ---------------------------------------------------------------- ismooth
 LIBS = ["mvt", "cv2", "cv2-1t", "scipy", "skimage"]
-# ismooth and ipyramid run on several threads (mvt.set_num_threads): also timed on one
+# ismooth, ipyramid and icanny run on several threads (mvt.set_num_threads): also timed on one
 LIBS_THREADED = ["mvt", "mvt-1t", *LIBS[1:]]
 
 
@@ -99,10 +99,10 @@ def test_ilaplace(benchmark, image, lib):
 
 
 # ---------------------------------------------------------------- icanny
-@pytest.mark.parametrize("lib", LIBS[:3] + ["skimage"])
+@pytest.mark.parametrize("lib", LIBS_THREADED[:4] + ["skimage"])
 def test_icanny(benchmark, image_u8, lib):
     name, im = image_u8
-    if lib == "mvt":
+    if lib.startswith("mvt"):
         f = mvt.icanny
     elif lib == "skimage":
         from skimage.feature import canny

@@ -184,7 +184,7 @@ def test_ipyramid_manual_example_to_1x1(camera):
     assert sum(q.shape[1] for q in p5[:5]) == 992
 
 
-def test_ismooth_and_ipyramid_in_threads_are_the_same(camera, monkeypatch):
+def test_ismooth_ipyramid_icanny_in_threads_are_the_same(camera, monkeypatch):
     # bands of output rows on 3 threads (bands of any size allowed here): the same sums
     from mvt import _kernels
 
@@ -192,9 +192,11 @@ def test_ismooth_and_ipyramid_in_threads_are_the_same(camera, monkeypatch):
     one = mvt.set_num_threads(1)
     try:
         smooth, pyramid = mvt.ismooth(im, 2), mvt.ipyramid(im.astype(np.float32))
+        edges = mvt.icanny(im)
         monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
         mvt.set_num_threads(3)
         np.testing.assert_array_equal(mvt.ismooth(im, 2), smooth)
+        np.testing.assert_array_equal(mvt.icanny(im), edges)
         for got, want in zip(mvt.ipyramid(im.astype(np.float32)), pyramid, strict=True):
             np.testing.assert_array_equal(got, want)
     finally:

@@ -147,10 +147,14 @@ def test_icanny_errors():
         mvt.icanny(np.ones((5, 5)), 1, "high")
 
 
-def _edges(backend, im, sigma):
+def _edges(backend, im, sigma, nbands=1):
+    # in bands of rows, as the threads do: each band's maximum, then the largest
     out = np.zeros(im.shape)
     smooth, diff = canny._factors(sigma)
-    best = load("_canny", backend).edges(np.ascontiguousarray(im), smooth, diff, out)
+    kern = load("_canny", backend)
+    edges = np.linspace(0, im.shape[0], nbands + 1).astype(int)
+    best = max(kern.edges(np.ascontiguousarray(im), smooth, diff, int(y0), int(y1), out)
+               for y0, y1 in zip(edges[:-1], edges[1:], strict=True))
     return out, best
 
 
@@ -173,6 +177,10 @@ def test_edges_kernel_matches_numpy_reference(backend, dtype, camera):
             assert best == out.max()
             assert not out[0].any() and not out[-1].any()
             assert not out[:, 0].any() and not out[:, -1].any()
+            for nbands in (2, 3, min(5, im.shape[0])):
+                banded, top = _edges(backend, im, sigma, nbands)
+                np.testing.assert_array_equal(banded, out)
+                assert top == best
 
 
 def test_edges_kernel_sums_in_double_precision(backend):

@@ -208,10 +208,11 @@ def set_num_threads(n: int | None) -> int:
     Notes
     -----
     The functions that use several threads (``imorph``, ``iopen``, ``iclose``, ``ismooth``,
-    ``ishrink``, ``ipyramid``, and ``iwindow`` with ``np.min``, ``np.max`` or ``np.ptp``) split
-    the output rows into bands, one per thread, each computed exactly as in one thread: the
-    results are the same for any number. Each band gets about 0.5 ms of work or more, so small
-    images (below ~800x800 for ``ismooth(im, 2)``) use one thread.
+    ``ishrink``, ``ipyramid``, ``icanny``'s gradients and suppression, and ``iwindow`` with
+    ``np.min``, ``np.max`` or ``np.ptp``) split the output rows into bands, one per thread, each
+    computed exactly as in one thread: the results are the same for any number. Each band gets
+    about 0.5 ms of work or more, so small images (below ~800x800 for ``ismooth(im, 2)``) use
+    one thread.
     """
     global _num_threads
     previous = get_num_threads()

@@ -5,20 +5,22 @@ mvt/filters/canny.py give the same numbers, bit for bit.
 
 ``edges`` keeps three rows of the gradients and of their magnitude: no image-sized
 intermediate. The wrapper passes a C-contiguous image with H, W >= 1, the two 1-D factors
-``ks`` (smoothing) and ``kd`` (difference) of one odd length, and ``out``, float64 zeros of the
-image's shape allocated by NumPy (huge pages).
+``ks`` (smoothing) and ``kd`` (difference) of one odd length, the band of rows ``0 <= y0 <= y1
+<= H`` to compute, and ``out``, float64 zeros of the image's shape allocated by NumPy (huge
+pages).
 """
 
 import numpy as np
 
 
-#pythran export edges(uint8[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
-#pythran export edges(uint16[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
-#pythran export edges(float32[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
-#pythran export edges(float64[:,:] order(C), float64[:], float64[:], float64[:,:] order(C))
-def edges(im, ks, kd, out):
-    """out = the gradient magnitude where it is a maximum along the gradient direction, 0
-    elsewhere; returns the largest value of ``out``.
+#pythran export edges(uint8[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))
+#pythran export edges(uint16[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))
+#pythran export edges(float32[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
+#pythran export edges(float64[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
+def edges(im, ks, kd, y0, y1, out):
+    """out[y0:y1] = the gradient magnitude where it is a maximum along the gradient direction,
+    0 elsewhere; returns the largest value of ``out[y0:y1]``. The other rows of ``out`` are not
+    written (bands of rows are run on several threads).
 
     The gradients are ``gx = kd along the rows of ks down the columns`` and
     ``gy = ks along the rows of kd down the columns``, true convolutions with the image border
@@ -40,7 +42,9 @@ def edges(im, ks, kd, out):
     # the largest kept value of each column (a max-reduction into one scalar would keep the
     # loop from vectorising)
     best = np.zeros(w)
-    for y in range(h + 1):
+    # gradient row y is made at step y, and row yc = y - 1 suppressed: the band needs the
+    # gradients of rows y0 - 1 to y1 (each band makes the two beyond it again)
+    for y in range(max(y0 - 1, 0), min(y1 + 1, h + 1)):
         if y < h:
             j = y % 3
             # The factors are symmetric (ks) and antisymmetric (kd) about their centre r: each
@@ -102,7 +106,7 @@ def edges(im, ks, kd, out):
             for x in range(w):
                 mg[j, x] = np.sqrt(gx[j, x] * gx[j, x] + gy[j, x] * gy[j, x])
         yc = max(y - 1, 0)            # max: an index pythran knows is >= 0 (the loop vectorises)
-        if yc < 1 or yc > h - 2:
+        if yc < 1 or yc > h - 2 or yc < y0:
             continue
         ju = (yc + 2) % 3
         jc = yc % 3

@@ -24,6 +24,10 @@ __all__ = ["icanny"]
 _CUTOFF = math.sqrt(2 * math.log(200.0))
 
 _EIGHT = np.ones((3, 3), dtype=bool)
+# the time of the edges kernel per pixel, in ns, for run_bands (measured here at 2048x2048:
+# 10.7 ns with the 9 taps of sigma=1, 14.7 ns with the 15 of sigma=2)
+_EDGES_NS = 4.7
+_EDGES_NS_PER_TAP = 0.67
 
 
 def _gauss1d(sigma: float) -> np.ndarray:
@@ -178,7 +182,7 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
        larger than the one down it, both linearly interpolated between neighbours; this thins
        edges to one pixel. Steps 1 and 2 are one pass over the image in the compiled kernel
        ``mvt/_kernels/_canny.py``, which keeps three rows of gradients (no image-sized
-       intermediate).
+       intermediate), on bands of rows in several threads for a large image (the same result).
     3. Normalisation by the largest kept magnitude, then hysteresis with 8-connectivity (a flood
        fill from the seeds, in the same kernel module).
 
@@ -218,13 +222,19 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     if im.dtype.kind == "f" and not np.all(np.isfinite(im)):
         raise ValueError("icanny: argument 'im' contains NaN or infinite values")
 
-    from .._kernels import load
+    from .._kernels import load, run_bands
 
     kernel = load("_canny")
-    im = kernel_input(im)
+    im = np.ascontiguousarray(kernel_input(im))
     smooth, diff = _factors(sigma)
     e = np.zeros(im.shape)
-    emax = kernel.edges(np.ascontiguousarray(im), smooth, diff, e)
+    maxima = []   # of each band of rows, computed on several threads
+
+    def band(y0: int, y1: int) -> None:
+        maxima.append(kernel.edges(im, smooth, diff, y0, y1, e))
+
+    run_bands(band, *im.shape, _EDGES_NS + _EDGES_NS_PER_TAP * smooth.size)
+    emax = max(maxima)
     if emax <= 0:
         return e
     if th1 == 0:
