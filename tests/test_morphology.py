@@ -274,6 +274,38 @@ def test_imorph_none_with_empty_window_is_an_error():
     assert out.tolist() == [[1, 0, 1, 2]]
 
 
+@pytest.mark.parametrize("name", ["ones3", "circle2", "big9", "annulus"])
+def test_nan_anywhere_is_refused(backend, name, monkeypatch):
+    # The kernel finds NaN as it reads the image (every pixel, whatever the band, the edge mode
+    # or the path: runs, van Herk down the columns, the element in bands, threads).
+    from mvt import _kernels
+
+    monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
+    monkeypatch.setattr(morph, "_RING_BYTES", 30 * 8 + 1)
+    se = SES[name]
+    previous = mvt.set_num_threads(3)
+    try:
+        for dtype in (np.float32, np.float64):
+            for y, x in ((0, 0), (10, 16), (22, 0), (5, 7), (22, 16)):
+                im = image(dtype, (23, 17))
+                im[y, x] = np.nan
+                for edge in ("border", "trim", "wrap"):
+                    with pytest.raises(ValueError, match="imorph: argument 'im' contains NaN"):
+                        _imorph(im, se, "max", edge, backend)
+                with pytest.raises(ValueError, match="iclose: argument 'im' contains NaN"):
+                    _open_close(im, se, 1, "border", "max", "iclose", backend)
+        rgb = np.zeros((23, 17, 3))
+        rgb[4, 5, 2] = np.nan
+        with pytest.raises(ValueError, match="contains NaN"):
+            _imorph(rgb, se, "diff", "border", backend)
+        inf = image(np.float64, (23, 17))
+        inf[3, 3], inf[9, 16] = np.inf, -np.inf   # values: no error
+        np.testing.assert_array_equal(_imorph(inf, se, "min", "border", backend),
+                                      brute(inf, se, np.min, "border", np.float64))
+    finally:
+        mvt.set_num_threads(previous)
+
+
 def test_imorph_infinities_are_values():
     im = np.array([[np.inf, 1.0, -np.inf]])
     assert mvt.imorph(im, np.ones((1, 3)), "min").tolist() == [[1, -np.inf, -np.inf]]

@@ -27,12 +27,12 @@ would otherwise compile each function again for every combination of transposed 
 ``a`` has shape ``(out.shape[0] + n - 1, out.shape[1] + m - 1)`` for an ``(n, m)`` window.
 """
 
-#pythran export min_runs(uint8[:,:] order(C),int64[:],int64[:],int64[:],uint8[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,uint8[:,:] order(C))  # noqa: E501
-#pythran export min_runs(uint16[:,:] order(C),int64[:],int64[:],int64[:],uint16[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,uint16[:,:] order(C))  # noqa: E501
-#pythran export min_runs(int32[:,:] order(C),int64[:],int64[:],int64[:],int32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,int32[:,:] order(C))  # noqa: E501
-#pythran export min_runs(int64[:,:] order(C),int64[:],int64[:],int64[:],int64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,int64[:,:] order(C))  # noqa: E501
-#pythran export min_runs(float32[:,:] order(C),int64[:],int64[:],int64[:],float32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float32[:,:] order(C))  # noqa: E501
-#pythran export min_runs(float64[:,:] order(C),int64[:],int64[:],int64[:],float64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:,:] order(C))  # noqa: E501
+#pythran export min_runs(uint8[:,:] order(C),int64[:],int64[:],int64[:],uint8[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],uint8[:,:] order(C))  # noqa: E501
+#pythran export min_runs(uint16[:,:] order(C),int64[:],int64[:],int64[:],uint16[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],uint16[:,:] order(C))  # noqa: E501
+#pythran export min_runs(int32[:,:] order(C),int64[:],int64[:],int64[:],int32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],int32[:,:] order(C))  # noqa: E501
+#pythran export min_runs(int64[:,:] order(C),int64[:],int64[:],int64[:],int64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],int64[:,:] order(C))  # noqa: E501
+#pythran export min_runs(float32[:,:] order(C),int64[:],int64[:],int64[:],float32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],float32[:,:] order(C))  # noqa: E501
+#pythran export min_runs(float64[:,:] order(C),int64[:],int64[:],int64[:],float64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],float64[:,:] order(C))  # noqa: E501
 #pythran export min_cols(uint8[:,:] order(C), int, uint8[:,:] order(C))
 #pythran export min_cols(uint16[:,:] order(C), int, uint16[:,:] order(C))
 #pythran export min_cols(int32[:,:] order(C), int, int32[:,:] order(C))
@@ -48,7 +48,7 @@ import numpy as np
 SHORT = 8  # sums and column minima over at most SHORT samples are taken directly
 
 
-def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh, out):
+def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh, chk, out):
     """out[y, x] = min over runs (i, j0, h) of min(p[y+i, x+j0 : x+j0+L_h]) (or that minimum
     with ``out[y, x]`` itself, with ``acc``): a window given by its horizontal runs.
 
@@ -57,7 +57,9 @@ def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh,
     columns ``left`` and its last ``len(right)`` the columns ``right`` (``fill[0]`` where -1),
     the image row in between. With ``rev_in``, p holds ``fill[1] - p`` instead (the fill
     reversed too), and with ``rev_out`` each output row is so reversed once complete: a maximum
-    without a reversed copy of the image.
+    without a reversed copy of the image. Unless ``chk`` is empty, ``chk[x]`` gets 1 added for
+    each NaN read in image column x (the wrapper's NaN check, made while the row is in the
+    cache).
 
     Each padded row is written to row 0 of its block of ``nh`` rows in the ring (padded row r
     in block ``r % n``), then ``plan``'s steps ``(d, s, s1, s2, shrink)`` set row d of the block
@@ -87,6 +89,10 @@ def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh,
                 red[b, j] = f if left[j] < 0 else a[s, max(left[j], 0)]
             for x in range(w):
                 red[b, nl + x] = a[s, x]
+            if chk.shape[0] > 0:    # counts the NaN: a pass over the row while it is in L1
+                for x in range(w):
+                    v = red[b, nl + x]
+                    chk[x] += 1.0 * (v != v)
             for j in range(nr):
                 red[b, nl + w + j] = f if right[j] < 0 else a[s, max(right[j], 0)]
         if rev_in:

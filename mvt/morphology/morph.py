@@ -150,7 +150,8 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
                maximum: bool = False) -> np.ndarray:
     """The windowed minimum (or maximum) of one 2-D C-contiguous working plane; 'none'
     excludes outside pixels. A maximum is ``reverse(min(reverse(a)))``, the kernel reversing
-    each row it reads and writes (:func:`_reversal`)."""
+    each row it reads and writes (:func:`_reversal`). A float plane holding NaN is refused
+    (:func:`check_no_nan`), found by the kernel as it reads the image."""
     from .._kernels import load, run_bands
 
     k = load("_morph", backend)
@@ -159,6 +160,13 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
     rowmap, left, right = pad_maps(work.shape, se, edge)
     fills = np.array([_bottom(dt) if maximum else _top(dt), _reversal(dt)], dt)
     n, m = se.shape
+    checks: list[np.ndarray] = []   # each band's NaN check (min_runs' chk)
+
+    def chk() -> np.ndarray:
+        c = np.zeros(work.shape[1] if dt.kind == "f" else 0)
+        checks.append(c)
+        return c
+
     # Each output row depends only on its window's padded rows, so bands of output rows are
     # computed apart, on several threads, with the same result.
     if se.is_rectangle and n >= _TALL:
@@ -169,9 +177,10 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
 
         def tall(y0: int, y1: int) -> None:
             k.min_runs(work, rowmap[y0:y1], left, right, fills, maximum, False, False, plan,
-                       runs, nh, rows[y0:y1])
+                       runs, nh, chk(), rows[y0:y1])
 
         run_bands(tall, rowmap.size, wout, _pass_ns(dt) * (2 + len(plan)))
+        _refuse_nan(work, checks, func)
         run_bands(lambda y0, y1: k.min_cols(rows[y0:y1 + n - 1], n, out[y0:y1]), hout, wout,
                   _pass_ns(dt) * 4)
         if maximum:
@@ -182,16 +191,25 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
              for i0, i1, band in _bands(se, left.size + work.shape[1] + right.size, dt.itemsize)]
 
     def rows_of(y0: int, y1: int) -> None:
+        c = chk()
         for b, (i0, i1, plan, runs, nh) in enumerate(bands):
             k.min_runs(work, rowmap[y0 + i0:y1 + i1 - 1], left, right, fills, maximum,
-                       maximum and b == len(bands) - 1, b > 0, plan, runs, nh, out[y0:y1])
+                       maximum and b == len(bands) - 1, b > 0, plan, runs, nh, c, out[y0:y1])
 
     passes = sum(1 + len(plan) + (len(runs) + 1) // 2 for _, _, plan, runs, _ in bands)
     run_bands(rows_of, hout, wout, _pass_ns(dt) * passes)
+    _refuse_nan(work, checks, func)
     if edge == "none" and not se.origin_on:
         # A window may then miss the image entirely: refuse rather than invent a value.
         check_not_empty(work.shape, se, func)
     return out
+
+
+def _refuse_nan(work: np.ndarray, checks: list[np.ndarray], func: str) -> None:
+    """Raise :func:`check_no_nan`'s error if the kernel counted a NaN in some band (every
+    image pixel is read by one)."""
+    if any(c.any() for c in checks):
+        check_no_nan(work, func)
 
 
 def check_not_empty(shape: tuple[int, int], se: SE, func: str) -> None:
@@ -235,7 +253,6 @@ def _imorph(im: Any, se: Any, op: str, edge: str = "border", backend: str | None
     s = parse_se(se, func)
     op = check_choice(op, ("min", "max", "diff"), func, "op")
     edge = check_edge(edge, func)
-    check_no_nan(im, func)
     if op == "diff":
         return _diff(_minmax(im, s, "max", edge, backend, func),
                      _minmax(im, s, "min", edge, backend, func))
@@ -322,7 +339,6 @@ def _open_close(im: Any, se: Any, n: Any, edge: str, first: str, func: str,
     s = parse_se(np.ones((3, 3)) if se is None else se, func)
     n = check_int(n, func, "N", min=1)
     edge = check_edge(edge, func)
-    check_no_nan(im, func)
     second = "max" if first == "min" else "min"
     out = im
     for _ in range(n):
