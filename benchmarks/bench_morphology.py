@@ -33,7 +33,7 @@ def _cv2(lib):
 
 LIBS_MORPH = ["mvt", "cv2", "cv2-1t", "scipy", "skimage"]
 # imorph and iopen run on several threads (mvt.set_num_threads): also timed on one
-LIBS_THREADED = ["mvt", "mvt-1t", "cv2", "cv2-1t", "scipy", "skimage"]
+LIBS_THREADED = ["mvt", "mvt-1t", *LIBS_MORPH[1:]]
 
 
 @pytest.mark.parametrize("lib", LIBS_THREADED)
