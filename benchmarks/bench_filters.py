@@ -161,21 +161,51 @@ def test_inormhist(benchmark, image_u8, lib):
     bench(benchmark, f"inormhist {name}", lib, f, im)
 
 
-@pytest.fixture(scope="module")
-def rgb2048():
-    rng = np.random.default_rng(5)
-    return rng.integers(0, 256, (2048, 2048, 3), dtype=np.uint8)
+@pytest.fixture(scope="module", params=["512 uint8", "2048 uint8", "2048 float64"])
+def rgb(request):
+    size, dtype = request.param.split()
+    n = int(size)
+    im = np.random.default_rng(5).integers(0, 256, (n, n, 3), dtype=np.uint8)
+    return request.param, (im if dtype == "uint8" else im.astype(np.float64))
 
 
-@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "skimage"])
-def test_imono(benchmark, rgb2048, lib):
+@pytest.mark.parametrize("lib", ["mvt", "mvt-1t", "cv2", "cv2-1t", "skimage"])
+def test_imono(benchmark, rgb, lib):
+    name, im = rgb
     if lib == "skimage":
         from skimage.color import rgb2gray
 
         f = rgb2gray
+    elif lib.startswith("mvt"):
+        f = mvt.imono
     else:
-        f = mvt.imono if lib == "mvt" else (lambda x: cv2.cvtColor(x, cv2.COLOR_RGB2GRAY))
-    bench(benchmark, "imono 2048 uint8 rgb", lib, f, rgb2048)
+        # OpenCV converts uint8, uint16 and float32 only: a float64 image is given to it as
+        # float32 (converted before timing), so its float64 row is OpenCV's float32 time
+        im = im.astype(np.float32) if im.dtype == np.float64 else im
+
+        def f(x):
+            return cv2.cvtColor(x, cv2.COLOR_RGB2GRAY)
+    bench(benchmark, f"imono {name} rgb", lib, f, im)
+
+
+@pytest.mark.parametrize("lib", ["mvt", "mvt-1t", "cv2", "cv2-1t"])
+def test_imono_into_out(benchmark, rgb, lib):
+    # each library writing into an array made once (mvt's out=, OpenCV's dst=): the time of
+    # the conversion without that of getting fresh memory for the result (32 MiB at 2048 for
+    # mvt's float64, 4 MiB for OpenCV's uint8)
+    name, im = rgb
+    if lib.startswith("mvt"):
+        out = np.empty(im.shape[:2])
+
+        def f(x):
+            return mvt.imono(x, out=out)
+    else:
+        im = im.astype(np.float32) if im.dtype == np.float64 else im
+        dst = np.empty(im.shape[:2], im.dtype)
+
+        def f(x):
+            return cv2.cvtColor(x, cv2.COLOR_RGB2GRAY, dst=dst)
+    bench(benchmark, f"imono {name} rgb into out", lib, f, im)
 
 
 @pytest.mark.parametrize("lib", ["mvt", "skimage"])

@@ -23,6 +23,7 @@ __all__ = [
     "check_choice",
     "check_image",
     "check_int",
+    "check_out",
     "check_points",
     "check_real",
     "merge_params",
@@ -145,6 +146,36 @@ def check_image(
             f"got {describe(arr)}"
         )
     return arr
+
+
+def check_out(out: Any, func: str, shape: tuple[int, ...], dtype: Any,
+              *inputs: np.ndarray) -> np.ndarray:
+    """Return ``out`` after checking it can take a result of ``shape`` and ``dtype``.
+
+    ``out`` must be a writeable C-contiguous NumPy array of exactly that shape and dtype (no
+    conversion: a result written into a converted copy would be lost), sharing no memory with
+    any of ``inputs`` (the kernels read the input while they write the output).
+
+    Raises
+    ------
+    TypeError
+        If ``out`` is not a NumPy array or has another dtype.
+    ValueError
+        If it has another shape, is not C-contiguous or not writeable, or overlaps an input.
+    """
+    dtype = np.dtype(dtype)
+    if not isinstance(out, np.ndarray):
+        raise TypeError(f"{func}: argument 'out' must be a NumPy array, got {describe(out)}")
+    if out.dtype != dtype:
+        raise TypeError(f"{func}: argument 'out' must have dtype {dtype}, got {describe(out)}")
+    if out.shape != tuple(shape):
+        raise ValueError(f"{func}: argument 'out' must have shape {tuple(shape)}, "
+                         f"got {describe(out)}")
+    if not (out.flags.c_contiguous and out.flags.writeable):
+        raise ValueError(f"{func}: argument 'out' must be a writeable C-contiguous array")
+    if any(np.may_share_memory(out, x) for x in inputs):
+        raise ValueError(f"{func}: argument 'out' must not share memory with the input")
+    return out
 
 
 def as_float(im: np.ndarray) -> np.ndarray:

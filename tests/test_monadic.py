@@ -86,6 +86,58 @@ def test_imono_real_image(astronaut):
     np.testing.assert_array_equal(mvt.imono(astronaut, method="VALUE"), astronaut.max(axis=2))
 
 
+def test_imono_in_threads_is_the_same(astronaut, monkeypatch):
+    # bands of rows on 3 threads (any band size allowed here): every pixel as on one thread
+    from mvt import _kernels
+
+    im = astronaut[:61, :45]
+    one = mvt.set_num_threads(1)
+    try:
+        want = [mvt.imono(x) for x in (im, im.astype(np.uint16), im.astype(np.float64))]
+        monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
+        mvt.set_num_threads(3)
+        for x, w in zip((im, im.astype(np.uint16), im.astype(np.float64)), want, strict=True):
+            np.testing.assert_array_equal(mvt.imono(x), w)
+    finally:
+        mvt.set_num_threads(one)
+
+
+def test_imono_into_out(astronaut):
+    for method in ("rec601", "rec709"):
+        out = np.full(astronaut.shape[:2], np.nan)
+        assert mvt.imono(astronaut, method=method, out=out) is out
+        np.testing.assert_array_equal(out, mvt.imono(astronaut, method=method))
+    out = np.zeros(astronaut.shape[:2], np.uint8)
+    assert mvt.imono(astronaut, method="value", out=out) is out
+    np.testing.assert_array_equal(out, astronaut.max(axis=2))
+    rgb = astronaut[:5, :7].astype(np.float32)       # converted inside: out stays float64
+    out = np.zeros((5, 7))
+    mvt.imono(rgb, out=out)
+    np.testing.assert_allclose(out, 0.299 * rgb[..., 0] + 0.587 * rgb[..., 1]
+                               + 0.114 * rgb[..., 2], rtol=1e-6)
+
+
+def test_imono_out_errors():
+    rgb = np.ones((4, 6, 3))
+    with pytest.raises(TypeError, match="imono: argument 'out' must be a NumPy array, got a list"):
+        mvt.imono(rgb, out=[[0.0] * 6] * 4)
+    with pytest.raises(TypeError, match="imono: argument 'out' must have dtype float64"):
+        mvt.imono(rgb, out=np.empty((4, 6), np.float32))
+    with pytest.raises(TypeError, match="imono: argument 'out' must have dtype uint8"):
+        mvt.imono(rgb.astype(np.uint8), method="value", out=np.empty((4, 6)))
+    with pytest.raises(ValueError, match=r"imono: argument 'out' must have shape \(4, 6\)"):
+        mvt.imono(rgb, out=np.empty((6, 4)))
+    with pytest.raises(ValueError, match="imono: argument 'out' must be a writeable C-contiguous"):
+        mvt.imono(rgb, out=np.empty((6, 4)).T)
+    frozen = np.empty((4, 6))
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="imono: argument 'out' must be a writeable C-contiguous"):
+        mvt.imono(rgb, out=frozen)
+    with pytest.raises(ValueError, match="imono: argument 'out' must not share memory"):
+        mvt.imono(rgb, out=rgb.reshape(-1)[:24].reshape(4, 6))
+    np.testing.assert_array_equal(rgb, 1.0)           # nothing written by a refused call
+
+
 def test_imono_errors(camera):
     with pytest.raises(ValueError, match="imono: argument 'rgb' must be a 3-D image"):
         mvt.imono(camera)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_choice, check_image, check_real
+from .._util import check_choice, check_image, check_out, check_real
 
 __all__ = ["igamma", "imono", "inormhist", "istretch"]
 
@@ -90,7 +90,12 @@ _WEIGHTS = {
 }
 
 
-def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
+# the time of the mono kernel per output pixel of uint8 RGB, in ns, for run_bands (measured
+# here on one thread at 2048x2048: 0.67 into an output written before, 1.4 into a fresh one)
+_MONO_NS = 0.9
+
+
+def imono(rgb: Any, *, method: str = "rec601", out: np.ndarray | None = None) -> np.ndarray:
     """Convert a colour image to greyscale.
 
     Parameters
@@ -103,19 +108,26 @@ def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
         toolbox. ``"rec709"``: ``0.2125 R + 0.7154 G + 0.0721 B``, as scikit-image's
         ``rgb2gray``. ``"value"``: ``max(R, G, B)``, the V of HSV, which is what Release 2's
         code meant to return.
+    out : (H, W) ndarray, optional
+        An array to write the result into, and return: C-contiguous, of the result's dtype
+        (float64, or the input's for ``"value"``), not overlapping ``rgb``. For a stream of
+        frames of one size, reusing ``out`` saves allocating each result: a new 2048x2048
+        float64 array is 32 MiB of fresh pages from the system on every call.
 
     Returns
     -------
     (H, W) ndarray
         float64 for the weighted methods, on the input's scale (uint8 gives 0..255); the input
-        dtype for ``"value"``, which only selects existing values.
+        dtype for ``"value"``, which only selects existing values. ``out`` if given.
 
     Raises
     ------
     TypeError
-        If ``rgb`` is not a real numeric array or ``method`` is not a string.
+        If ``rgb`` is not a real numeric array, ``method`` is not a string, or ``out`` is not
+        an array of the result's dtype.
     ValueError
-        If ``rgb`` is not ``(H, W, 3)`` or ``method`` is unknown.
+        If ``rgb`` is not ``(H, W, 3)``, ``method`` is unknown, or ``out`` has the wrong shape,
+        is not C-contiguous and writeable, or overlaps ``rgb``.
 
     Notes
     -----
@@ -125,6 +137,9 @@ def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
     because it is a brightness that follows the eye's sensitivity, is what the same author's
     later releases and MATLAB's ``rgb2gray`` use, and equals OpenCV's conversion
     (docs/differences-from-r2.md).
+
+    A large image is computed in bands of rows on several threads (``mvt.set_num_threads``;
+    the same result).
 
     References
     ----------
@@ -138,20 +153,28 @@ def imono(rgb: Any, *, method: str = "rec601") -> np.ndarray:
     array([[76.245, 29.07 ]])
     >>> imono(px, method="value")
     array([[255, 255]], dtype=uint8)
+    >>> grey = np.empty((1, 2))
+    >>> imono(px, out=grey) is grey
+    True
     """
     rgb = check_image(rgb, "imono", "rgb", ndim=(3,), planes=3)
     method = check_choice(method, ("rec601", "rec709", "value"), "imono", "method")
+    if out is not None:
+        dtype = rgb.dtype if method == "value" else np.float64
+        out = check_out(out, "imono", rgb.shape[:2], dtype, rgb)
     if method == "value":
-        return rgb.max(axis=2)
-    from .._kernels import load
+        return rgb.max(axis=2, out=out)
+    from .._kernels import load, run_bands
 
     wr, wg, wb = _WEIGHTS[method]
     if rgb.dtype not in (np.uint8, np.uint16, np.float64):
         rgb = rgb.astype(np.float64)
-    # one pass over the interleaved pixels (mvt/_kernels/_mono.py)
-    out = np.empty(rgb.shape[:2])
+    # one pass over the interleaved pixels (mvt/_kernels/_mono.py), in bands of rows
+    if out is None:
+        out = np.empty(rgb.shape[:2])
     rows = np.ascontiguousarray(rgb).reshape(rgb.shape[0], -1)     # (H, 3 W), a view
-    load("_mono").mono(rows, wr, wg, wb, out)
+    mono = load("_mono").mono
+    run_bands(lambda y0, y1: mono(rows[y0:y1], wr, wg, wb, out[y0:y1]), *out.shape, _MONO_NS)
     return out
 
 
