@@ -27,6 +27,7 @@ __all__ = [
     "check_points",
     "check_real",
     "merge_params",
+    "new_image",
     "describe",
     "dtype_range",
     "log",
@@ -176,6 +177,33 @@ def check_out(out: Any, func: str, shape: tuple[int, ...], dtype: Any,
     if any(np.may_share_memory(out, x) for x in inputs):
         raise ValueError(f"{func}: argument 'out' must not share memory with the input")
     return out
+
+
+# glibc serves an allocation of 32 MiB or more (its largest mmap threshold) with fresh pages
+# from the system every time, and NumPy asks for 2 MiB pages for it
+_FRESH_BYTES = 32 << 20
+_HUGE_PAGE = 2 << 20
+
+
+def new_image(shape: tuple[int, ...], dtype: Any = np.float64, *, zero: bool = False
+              ) -> np.ndarray:
+    """A new C-contiguous array for a result, as ``np.empty`` (``np.zeros`` if ``zero``), whose
+    data starts on a 2 MiB boundary when it takes 32 MiB or more.
+
+    Only whole aligned 2 MiB pieces of an allocation get huge pages, so an unaligned array that
+    large has its first and last ~1 MiB on 4 KiB pages: a fresh 2048x2048 float64 image took
+    528 page faults instead of 17 (imono 2048x2048 uint8, two threads: 4.3 -> 3.3 ms). The
+    aligned array is then a view of one 2 MiB longer (its ``base``), whose margin is never
+    touched.
+    """
+    dtype = np.dtype(dtype)
+    n = math.prod(shape)
+    alloc = np.zeros if zero else np.empty
+    if n * dtype.itemsize < _FRESH_BYTES:
+        return alloc(shape, dtype)
+    buf = alloc(n + _HUGE_PAGE // dtype.itemsize, dtype)
+    skip = (-buf.ctypes.data % _HUGE_PAGE) // dtype.itemsize
+    return buf[skip:skip + n].reshape(shape)
 
 
 def as_float(im: np.ndarray) -> np.ndarray:

@@ -22,6 +22,7 @@ from mvt._util import (
     check_int,
     check_points,
     check_real,
+    new_image,
     round_half_away,
 )
 from mvt.io import FormatError, atomic_write
@@ -70,6 +71,33 @@ def test_check_points():
         check_points([[1, np.nan]], "f", "p")
     with pytest.raises(ValueError, match="at least 4 points"):
         check_points(np.zeros((3, 2)), "f", "p", min_rows=4)
+
+
+def test_new_image_small_is_numpys():
+    a = new_image((3, 4), np.uint16)
+    assert a.shape == (3, 4) and a.dtype == np.uint16 and a.flags.owndata
+    z = new_image((5, 2), zero=True)
+    assert z.dtype == np.float64 and z.flags.owndata and not z.any()
+
+
+@pytest.mark.parametrize("shape, dtype", [((2048, 2048), np.float64), ((1030, 1029, 3), np.uint8),
+                                          ((4096, 1025), np.float32)])
+@pytest.mark.parametrize("zero", [False, True])
+def test_new_image_large_starts_on_a_huge_page(monkeypatch, shape, dtype, zero):
+    from mvt import _util
+
+    if np.prod(shape) * np.dtype(dtype).itemsize < _util._FRESH_BYTES:
+        monkeypatch.setattr(_util, "_FRESH_BYTES", 1 << 20)   # keep the test small
+    a = new_image(shape, dtype, zero=zero)
+    assert a.shape == shape and a.dtype == dtype
+    assert a.flags.c_contiguous and a.flags.writeable
+    assert a.ctypes.data % (2 << 20) == 0
+    base = a.base
+    assert base.nbytes == a.nbytes + (2 << 20) and np.shares_memory(a, base)
+    if zero:
+        assert not a.any()
+    a[...] = 7                                   # the whole view is usable memory
+    assert a.reshape(-1)[-1] == 7 and a.reshape(-1)[0] == 7
 
 
 def test_round_half_away_matches_matlab():

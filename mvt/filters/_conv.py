@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
+from .._util import new_image
+
 __all__ = ["conv2", "conv2_separable", "separable"]
 
 
@@ -69,7 +71,7 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
 
     def one(plane: np.ndarray) -> np.ndarray:
         plane = np.ascontiguousarray(plane)
-        out = np.zeros((-(-plane.shape[0] // step), -(-plane.shape[1] // step)))
+        out = new_image((-(-plane.shape[0] // step), -(-plane.shape[1] // step)), zero=True)
         run_bands(lambda y0, y1: kernel.sepconv(plane, kcol, krow, flag, step, y0, out[y0:y1]),
                   *out.shape, sepconv_cost(kcol.size, krow.size, step))
         return out

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
-from .._util import check_image, check_real
+from .._util import check_image, check_real, new_image
 from ._conv import kernel_input
 
 __all__ = ["icanny"]
@@ -227,7 +227,7 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     kernel = load("_canny")
     im = np.ascontiguousarray(kernel_input(im))
     smooth, diff = _factors(sigma)
-    e = np.zeros(im.shape)
+    e = new_image(im.shape, zero=True)
     maxima = []   # of each band of rows, computed on several threads
 
     def band(y0: int, y1: int) -> None:

@@ -21,7 +21,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_image, check_int, check_real, describe
+from .._util import check_image, check_int, check_real, describe, new_image
 from ._conv import conv2, kernel_input, separable, sepconv_cost
 
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
@@ -150,13 +150,13 @@ def ilaplace(im: Any) -> np.ndarray:
 
     kernel = load("_laplace")
     h, w = im.shape[:2]
-    padded = np.zeros((h + 2, w + 2))
-    plane = np.empty((h, w))
+    padded = new_image((h + 2, w + 2), zero=True)
+    plane = new_image((h, w))
     if im.ndim == 2:
         padded[1:-1, 1:-1] = im
         kernel.laplace(padded, plane)
         return plane
-    out = np.empty(im.shape)
+    out = new_image(im.shape)
     for p in range(im.shape[2]):
         padded[1:-1, 1:-1] = im[..., p]
         kernel.laplace(padded, plane)
@@ -242,13 +242,13 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
         from .._kernels import load
 
         kernel = load("_sobel")
-        padded = np.zeros((im.shape[0] + 2, im.shape[1] + 2))
+        padded = new_image((im.shape[0] + 2, im.shape[1] + 2), zero=True)
         padded[1:-1, 1:-1] = im
         if not gradients:
-            mag = np.empty(im.shape)
+            mag = new_image(im.shape)
             kernel.sobel_mag(padded, mag)
             return mag
-        ih, iv = np.empty(im.shape), np.empty(im.shape)
+        ih, iv = new_image(im.shape), new_image(im.shape)
         kernel.sobel_xy(padded, ih, iv)
         return SobelGradients(ih, iv)
     if isinstance(Dx, (str, bytes)):

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_choice, check_image, check_out, check_real
+from .._util import check_choice, check_image, check_out, check_real, new_image
 
 __all__ = ["igamma", "imono", "inormhist", "istretch"]
 
@@ -171,7 +171,7 @@ def imono(rgb: Any, *, method: str = "rec601", out: np.ndarray | None = None) ->
         rgb = rgb.astype(np.float64)
     # one pass over the interleaved pixels (mvt/_kernels/_mono.py), in bands of rows
     if out is None:
-        out = np.empty(rgb.shape[:2])
+        out = new_image(rgb.shape[:2])
     rows = np.ascontiguousarray(rgb).reshape(rgb.shape[0], -1)     # (H, 3 W), a view
     mono = load("_mono").mono
     run_bands(lambda y0, y1: mono(rows[y0:y1], wr, wg, wb, out[y0:y1]), *out.shape, _MONO_NS)
@@ -237,7 +237,7 @@ def inormhist(im: Any) -> np.ndarray:
         if denom == 0:
             return np.zeros(im.shape)
         lut = (cdf - cdf_min) * (255.0 / denom)
-        out = np.empty(im.shape)
+        out = new_image(im.shape)
         kern.apply_lut(levels, lut, out)
         return out
     x = np.asarray(im, dtype=np.float64)

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_choice, check_image, check_int
+from .._util import check_choice, check_image, check_int, new_image
 from ._window import SE, check_edge, check_no_nan, out_shape, pad, pad_maps, parse_se, per_plane
 
 __all__ = ["iclose", "imorph", "iopen"]
@@ -172,8 +172,8 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
     if se.is_rectangle and n >= _TALL:
         # along the rows (the result still reversed for a maximum), then down the columns
         plan, runs, nh = _kernel_runs(np.array([[0, 0, m]], np.int64))
-        rows = np.empty((rowmap.size, wout), dt)
-        out = np.empty((hout, wout), dt)
+        rows = new_image((rowmap.size, wout), dt)
+        out = new_image((hout, wout), dt)
 
         def tall(y0: int, y1: int) -> None:
             k.min_runs(work, rowmap[y0:y1], left, right, fills, maximum, False, False, plan,
@@ -186,7 +186,7 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
         if maximum:
             _reverse_inplace(out)
         return out
-    out = np.empty((hout, wout), dt)
+    out = new_image((hout, wout), dt)
     bands = [(i0, i1, *_kernel_runs(band))
              for i0, i1, band in _bands(se, left.size + work.shape[1] + right.size, dt.itemsize)]
 
