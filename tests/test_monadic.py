@@ -76,6 +76,20 @@ def test_imono_rec601_values():
     assert v.dtype == np.uint8 and v.tolist() == [[255, 255, 255, 255]]
 
 
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16])
+@pytest.mark.parametrize("method, weights, denom", [("rec601", (299, 587, 114), 1000),
+                                                    ("rec709", (2125, 7154, 721), 10000)])
+def test_imono_of_integer_levels_is_the_exact_luma_to_an_ulp(dtype, method, weights, denom):
+    # the weights are decimal fractions: the exact luma is an integer sum over the denominator,
+    # which float64 division rounds once (three float64 products and two sums were up to
+    # 2 ulp away)
+    rgb = np.random.default_rng(3).integers(0, np.iinfo(dtype).max, (700, 600, 3),
+                                            endpoint=True).astype(dtype)
+    x = rgb.astype(np.int64)
+    exact = (weights[0] * x[..., 0] + weights[1] * x[..., 1] + weights[2] * x[..., 2]) / denom
+    np.testing.assert_array_max_ulp(mvt.imono(rgb, method=method), exact, maxulp=1)
+
+
 def test_imono_real_image(astronaut):
     g = mvt.imono(astronaut)
     assert g.shape == astronaut.shape[:2] and g.dtype == np.float64
@@ -231,15 +245,25 @@ def test_istretch_range(a, newmax):
 def test_mono_kernel_backends_agree(backend, dtype):
     from mvt._kernels import load
 
-    rgb = np.random.default_rng(9).integers(0, 256, (5, 37, 3)).astype(dtype)
+    top = 65535 if dtype == np.uint16 else 255          # 16-bit levels: the largest sums
+    rgb = np.random.default_rng(9).integers(0, top, (5, 37, 3), endpoint=True).astype(dtype)
+    rgb[0, 0] = top
     out, ref = np.full((5, 37), np.nan), np.full((5, 37), np.nan)   # NaN: every pixel written
     rows = rgb.reshape(5, -1)                                        # the kernel's (H, 3 W) view
-    load("_mono", backend).mono(rows, 0.299, 0.587, 0.114, out)
-    load("_mono", "python").mono(rows, 0.299, 0.587, 0.114, ref)
+    x = rgb.astype(np.int64) if dtype != np.float64 else rgb
+    if dtype == np.float64:
+        load("_mono", backend).mono(rows, 0.299, 0.587, 0.114, out)
+        load("_mono", "python").mono(rows, 0.299, 0.587, 0.114, ref)
+        # the same products and the same order of additions as NumPy's expression: equal
+        want = 0.299 * x[..., 0] + 0.587 * x[..., 1] + 0.114 * x[..., 2]
+    else:
+        w = (np.int32(2125), np.int32(7154), np.int32(721))
+        load("_mono", backend).mono_int(rows, *w, 1e-4, out)
+        load("_mono", "python").mono_int(rows, *w, 1e-4, ref)
+        # the integer sum without overflow, then one product
+        want = (2125 * x[..., 0] + 7154 * x[..., 1] + 721 * x[..., 2]) * 1e-4
     np.testing.assert_array_equal(out, ref)
-    x = rgb.astype(float)
-    # the same products and the same order of additions as NumPy's expression: equal
-    np.testing.assert_array_equal(out, 0.299 * x[..., 0] + 0.587 * x[..., 1] + 0.114 * x[..., 2])
+    np.testing.assert_array_equal(out, want)
 
 
 @pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.bool_])

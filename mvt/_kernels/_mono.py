@@ -8,8 +8,8 @@ allocates a large array on huge pages, where an array allocated here costs a pag
 4 KiB (a fresh 2048x2048 float64 output: ~5.5 ms against ~14 ms).
 """
 
-#pythran export mono(uint8[:,:] order(C), float64, float64, float64, float64[:,:] order(C))
-#pythran export mono(uint16[:,:] order(C), float64, float64, float64, float64[:,:] order(C))
+#pythran export mono_int(uint8[:,:] order(C), int32, int32, int32, float64, float64[:,:] order(C))
+#pythran export mono_int(uint16[:,:] order(C), int32, int32, int32, float64, float64[:,:] order(C))
 #pythran export mono(float64[:,:] order(C), float64, float64, float64, float64[:,:] order(C))
 #pythran export level_counts(uint8[:,:] order(C), int)
 #pythran export level_counts(uint16[:,:] order(C), int)
@@ -18,10 +18,21 @@ allocates a large array on huge pages, where an array allocated here costs a pag
 import numpy as np
 
 
+def mono_int(rgb, ir, ig, ib, scale, out):
+    """out = ``scale * (ir * R + ig * G + ib * B)`` for integer levels and int32 weights: the
+    sum is exact (below 2**31 for 16-bit levels and weights summing to 10**4), so one
+    conversion and one product per pixel, 4-11 % faster than three products in float64, and
+    the result is the exact luma to within an ulp. ``rgb`` is the ``(H, W, 3)`` image seen as
+    ``(H, 3 W)``: gcc vectorises the stride-3 loads of a row, not those of the 3-D array."""
+    for y in range(out.shape[0]):
+        for x in range(out.shape[1]):
+            out[y, x] = scale * (ir * rgb[y, 3 * x] + ig * rgb[y, 3 * x + 1]
+                                 + ib * rgb[y, 3 * x + 2])
+
+
 def mono(rgb, wr, wg, wb, out):
-    """out = ``wr * R + wg * G + wb * B`` (in that order of additions); ``rgb`` is the
-    ``(H, W, 3)`` image seen as ``(H, 3 W)``: gcc vectorises the stride-3 loads of a row, not
-    those of the 3-D array."""
+    """out = ``wr * R + wg * G + wb * B`` (in that order of additions), ``rgb`` as in
+    :func:`mono_int`."""
     for y in range(out.shape[0]):
         for x in range(out.shape[1]):
             out[y, x] = wr * rgb[y, 3 * x] + wg * rgb[y, 3 * x + 1] + wb * rgb[y, 3 * x + 2]

@@ -83,10 +83,10 @@ def igamma(im: Any, gamma: float, maxval: float | None = None) -> np.ndarray:
     return (x / maxval) ** gamma * maxval
 
 
-# Luma weights of the three methods (R, G, B)
+# Luma weights (R, G, B) of the two weighted methods, as integers over a denominator
 _WEIGHTS = {
-    "rec601": (0.299, 0.587, 0.114),      # ITU-R BT.601: MATLAB rgb2gray, OpenCV, MVT 2009+
-    "rec709": (0.2125, 0.7154, 0.0721),   # ITU-R BT.709 as scikit-image's rgb2gray
+    "rec601": ((299, 587, 114), 1000),      # ITU-R BT.601: MATLAB rgb2gray, OpenCV, MVT 2009+
+    "rec709": ((2125, 7154, 721), 10000),   # ITU-R BT.709 as scikit-image's rgb2gray
 }
 
 
@@ -138,8 +138,10 @@ def imono(rgb: Any, *, method: str = "rec601", out: np.ndarray | None = None) ->
     later releases and MATLAB's ``rgb2gray`` use, and equals OpenCV's conversion
     (docs/differences-from-r2.md).
 
-    A large image is computed in bands of rows on several threads (``mvt.set_num_threads``;
-    the same result).
+    The weights are decimal fractions (299/1000, ...): for uint8 and uint16 images the
+    weighted sum of the levels is computed exactly in integers and scaled once, so the result
+    is within an ulp of the exact luma. A large image is computed in bands of rows on several
+    threads (``mvt.set_num_threads``; the same result).
 
     References
     ----------
@@ -166,15 +168,21 @@ def imono(rgb: Any, *, method: str = "rec601", out: np.ndarray | None = None) ->
         return rgb.max(axis=2, out=out)
     from .._kernels import load, run_bands
 
-    wr, wg, wb = _WEIGHTS[method]
-    if rgb.dtype not in (np.uint8, np.uint16, np.float64):
-        rgb = rgb.astype(np.float64)
-    # one pass over the interleaved pixels (mvt/_kernels/_mono.py), in bands of rows
+    weights, denom = _WEIGHTS[method]
+    kernel = load("_mono")
+    if rgb.dtype in (np.uint8, np.uint16):
+        # the exact integer sum, then scaled (mvt/_kernels/_mono.py)
+        args = (*(np.int32(w) for w in weights), 1.0 / denom)
+        mono = kernel.mono_int
+    else:
+        rgb = rgb.astype(np.float64, copy=False)
+        args = tuple(w / denom for w in weights)
+        mono = kernel.mono
     if out is None:
         out = new_image(rgb.shape[:2])
+    # one pass over the interleaved pixels, in bands of rows
     rows = np.ascontiguousarray(rgb).reshape(rgb.shape[0], -1)     # (H, 3 W), a view
-    mono = load("_mono").mono
-    run_bands(lambda y0, y1: mono(rows[y0:y1], wr, wg, wb, out[y0:y1]), *out.shape, _MONO_NS)
+    run_bands(lambda y0, y1: mono(rows[y0:y1], *args, out[y0:y1]), *out.shape, _MONO_NS)
     return out
 
 
