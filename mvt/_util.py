@@ -192,9 +192,9 @@ def new_image(shape: tuple[int, ...], dtype: Any = np.float64, *, zero: bool = F
 
     Only whole aligned 2 MiB pieces of an allocation get huge pages, so an unaligned array that
     large has its first and last ~1 MiB on 4 KiB pages: a fresh 2048x2048 float64 image took
-    528 page faults instead of 17 (imono 2048x2048 uint8, two threads: 4.3 -> 3.3 ms). The
-    aligned array is then a view of one 2 MiB longer (its ``base``), whose margin is never
-    touched.
+    528 page faults instead of 17 (imono of a 2048x2048 uint8 image, two threads: 6.0-6.8 ->
+    4.8-5.6 ms). The aligned array is then a view of one 2 MiB longer (its ``base``), whose
+    margin is never touched.
     """
     dtype = np.dtype(dtype)
     n = math.prod(shape)
