@@ -16,6 +16,7 @@ Machine Vision Toolbox Release 2 manual: ismooth, ilaplace, isobel, ipyramid, is
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any, NamedTuple
 
@@ -27,13 +28,17 @@ from ._conv import conv2, kernel_input, separable, sepconv_cost
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
 
 
+@functools.lru_cache(maxsize=32)
 def _gauss1d(sigma: float) -> np.ndarray:
     """The 1-D factor ``g`` of ``kgauss(sigma) == outer(g, g)``: half-width ``ceil(2 sigma)``,
-    unit sum."""
+    unit sum; read-only, as it is kept for the next call with that ``sigma`` (making it took
+    9 us of ipyramid's 280 at 512x512)."""
     w = math.ceil(2 * sigma)
     x = np.arange(-w, w + 1, dtype=np.float64)
     g = np.exp(-(x**2) / (2 * sigma**2))
-    return g / g.sum()
+    g /= g.sum()
+    g.flags.writeable = False
+    return g
 
 
 def _smooth(im: np.ndarray, sigma: float) -> np.ndarray:
