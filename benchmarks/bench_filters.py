@@ -169,6 +169,12 @@ def rgb(request):
     return request.param, (im if dtype == "uint8" else im.astype(np.float64))
 
 
+def _cv2_rgb(im):
+    # OpenCV converts uint8, uint16 and float32 only: a float64 image is given to it as
+    # float32 (converted before timing), so its float64 row is OpenCV's float32 time
+    return im.astype(np.float32) if im.dtype == np.float64 else im
+
+
 @pytest.mark.parametrize("lib", ["mvt", "mvt-1t", "cv2", "cv2-1t", "skimage"])
 def test_imono(benchmark, rgb, lib):
     name, im = rgb
@@ -179,9 +185,7 @@ def test_imono(benchmark, rgb, lib):
     elif lib.startswith("mvt"):
         f = mvt.imono
     else:
-        # OpenCV converts uint8, uint16 and float32 only: a float64 image is given to it as
-        # float32 (converted before timing), so its float64 row is OpenCV's float32 time
-        im = im.astype(np.float32) if im.dtype == np.float64 else im
+        im = _cv2_rgb(im)
 
         def f(x):
             return cv2.cvtColor(x, cv2.COLOR_RGB2GRAY)
@@ -200,7 +204,7 @@ def test_imono_into_out(benchmark, rgb, lib):
         def f(x):
             return mvt.imono(x, out=out)
     else:
-        im = im.astype(np.float32) if im.dtype == np.float64 else im
+        im = _cv2_rgb(im)
         dst = np.empty(im.shape[:2], im.dtype)
 
         def f(x):

@@ -348,7 +348,7 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
         # the kernel called directly: the small levels cost little more than their call
         out = []
         for _ in range(N):
-            level = np.zeros(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2))
+            level = new_image(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2), zero=True)
             run_bands(lambda y0, y1, p=plane, q=level: kernel.sepconv(p, g, g, 0, 2, y0, q[y0:y1]),
                       *level.shape, sepconv_cost(g.size, g.size, 2))
             out.append(level)
