@@ -38,7 +38,7 @@ lab: $(VENV)/.lab
 	$(BIN)/jupyter lab $(LAB_FLAGS) notebooks/
 
 validate: $(VENV)/.dev
-	$(BIN)/python -m validation
+	$(BIN)/python -m mvt.validation -o validation/report
 
 bench: $(VENV)/.dev
 	$(BIN)/python -m pytest benchmarks --benchmark-only --benchmark-columns=median,iqr,rounds \

@@ -16,7 +16,7 @@ cv2 = pytest.importorskip("cv2")
 
 @pytest.fixture(scope="module")
 def i420():
-    rgb = mvt.loadppm(mvt._data.data_path("astronaut.ppm"))
+    rgb = mvt.loadppm(mvt.data.path("astronaut.ppm"))
     rgb = np.ascontiguousarray(np.tile(rgb, (2, 2, 1)))  # 1024 x 1024
     buf = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV_I420)
     n, c = 1024 * 1024, 512 * 512

@@ -1,6 +1,6 @@
 """imorph, iopen, irank, ivar, iwindow at 2048x2048 against OpenCV, SciPy and scikit-image.
 
-Every implementation in a group computes the same result (validation/checks/morphology.py checks
+Every implementation in a group computes the same result (mvt/validation/checks/morphology.py checks
 that). scipy.ndimage.generic_filter calls Python per pixel, so it runs on a 256x256 crop, as the
 group name says.
 """

@@ -44,8 +44,8 @@ for _pkg, _names in {
         _SUBPACKAGE_OF[_name] = _pkg
 del _pkg, _names, _name
 
-_SUBPACKAGES = sorted(set(_SUBPACKAGE_OF.values()) | {"widgets"})
-_PRIVATE_MODULES = {"_data", "_kernels", "_records", "_util"}
+_SUBPACKAGES = sorted(set(_SUBPACKAGE_OF.values()) | {"data", "validation", "widgets"})
+_PRIVATE_MODULES = {"_kernels", "_records", "_util"}
 
 # not functions of the manual: how the kernels run (mvt._kernels)
 _FROM_KERNELS = ("BACKEND", "SIMD", "get_num_threads", "set_num_threads")

@@ -2,6 +2,7 @@
 
 from . import cameras as cameras
 from . import colour as colour
+from . import data as data
 from . import display as display
 from . import features as features
 from . import filters as filters
@@ -14,6 +15,7 @@ from . import morphology as morphology
 from . import multiview as multiview
 from . import patterns as patterns
 from . import segmentation as segmentation
+from . import validation as validation
 from . import widgets as widgets
 from ._kernels import get_num_threads as get_num_threads
 from ._kernels import set_num_threads as set_num_threads

@@ -90,7 +90,7 @@ def check_against_imoments(im, F, labels, greyscale=False):
 
 @pytest.mark.parametrize("connect", [4, 8])
 def test_fields_equal_imoments_of_each_region(backend, connect):
-    im = mvt.loadpgm(mvt._data.data_path("coins.pgm"))[::4, ::4] // 90
+    im = mvt.loadpgm(mvt.data.path("coins.pgm"))[::4, ::4] // 90
     F = mvt.iblobs(im, connect, backend=backend)
     L, n, p = mvt.ilabel(im, connect)
     assert len(F) == n
@@ -102,7 +102,7 @@ def test_fields_equal_imoments_of_each_region(backend, connect):
 
 @pytest.mark.parametrize("greyscale", [False, True])
 def test_backends_identical(backend, greyscale):
-    im = mvt.loadpgm(mvt._data.data_path("coins.pgm"))[::3, ::3] // 60
+    im = mvt.loadpgm(mvt.data.path("coins.pgm"))[::3, ::3] // 60
     a = mvt.iblobs(im, greyscale=greyscale, backend="python")
     b = mvt.iblobs(im, greyscale=greyscale, backend=backend)
     assert a.fields == b.fields and len(a) == len(b) > 50

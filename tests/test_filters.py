@@ -14,7 +14,7 @@ from hypothesis.extra.numpy import arrays
 from scipy.signal import convolve2d
 
 import mvt
-import mvt._data
+import mvt.data
 from mvt.filters import linear
 
 SOBEL_X = np.array([[-1.0, 0, 1], [-2, 0, 2], [-1, 0, 1]])  # the manual's kernel (correlation)
@@ -27,7 +27,7 @@ def same(im, k):
 
 @pytest.fixture(scope="module")
 def camera():
-    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+    return mvt.loadpgm(mvt.data.path("camera.pgm"))
 
 
 def test_doctests():

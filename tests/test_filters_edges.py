@@ -9,14 +9,14 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import mvt
-import mvt._data
+import mvt.data
 from mvt._kernels import load
 from mvt.filters import canny, crossings
 
 
 @pytest.fixture(scope="module")
 def camera():
-    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+    return mvt.loadpgm(mvt.data.path("camera.pgm"))
 
 
 def test_doctests():

@@ -1,5 +1,5 @@
 """The shared pieces: argument checks (mvt._util), record collections (mvt._records),
-atomic writes and FormatError (mvt.io._format), data files (mvt._data), the kernels' threads
+atomic writes and FormatError (mvt.io._format), data files (mvt.data), the kernels' threads
 (mvt._kernels)."""
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import pytest
 
 import mvt
 from mvt import _kernels
-from mvt._data import data_path
+from mvt.data import path as data_path
 from mvt._records import RecordArray
 from mvt._util import (
     check_choice,
@@ -177,7 +177,7 @@ def test_unknown_top_level_name():
 def test_validation_report_files(tmp_path):
     import json
 
-    from validation.harness import Row, compare, write_report
+    from mvt.validation.harness import Row, compare, write_report
 
     rows = [compare("f", "ref.f", "input a", [1.0, 2.0], [1.0, 2.5], tolerance=0.1),
             compare("g", "ref.g", "input b", np.float32(1), 1.0, tolerance=np.float64(0),

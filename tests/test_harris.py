@@ -17,7 +17,7 @@ from mvt.features.harris import _harris, _NumpyKernels, _params
 
 
 def _camera():
-    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+    return mvt.loadpgm(mvt.data.path("camera.pgm"))
 
 
 def _reference_strength(im, k=0.04, sigma=1.0, harris=True):
@@ -124,7 +124,7 @@ def test_colour_sums_planes():
     # every squared gradient triples, so the Harris strength grows 9 times
     np.testing.assert_allclose(C3, 9 * C1, rtol=1e-12, atol=1e-6)
     np.testing.assert_allclose(F3.grad, 3 * F1.grad, rtol=1e-12)
-    astro = mvt.loadppm(mvt._data.data_path("astronaut.ppm"))[100:200, 100:200]
+    astro = mvt.loadppm(mvt.data.path("astronaut.ppm"))[100:200, 100:200]
     Cref, _ = _reference_strength(astro)
     np.testing.assert_allclose(mvt.iharris(astro, raw=True).rawC, Cref, rtol=1e-10,
                                atol=1e-9 * np.abs(Cref).max())
@@ -202,7 +202,7 @@ def test_general_deriv_kernel():
 
 
 def test_numpy_and_compiled_paths_agree():
-    im = mvt.loadppm(mvt._data.data_path("astronaut.ppm"))[::2, ::2]
+    im = mvt.loadppm(mvt.data.path("astronaut.ppm"))[::2, ::2]
     for kw in ({}, {"harris": False}, {"sigma": 2, "tiling": 2, "distance": 5}):
         p = _params(None, kw)
         F1, C1 = _harris(im, p, load("_harris"))

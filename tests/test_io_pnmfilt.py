@@ -64,9 +64,9 @@ def flipper(tmp_path_factory):
 
 
 def test_own_filter_grey_and_colour(flipper):
-    grey = mvt.loadpgm(mvt._data.data_path("coins.pgm"))
+    grey = mvt.loadpgm(mvt.data.path("coins.pgm"))
     np.testing.assert_array_equal(mvt.pnmfilt(grey, flipper), grey[::-1])
-    rgb = mvt.loadppm(mvt._data.data_path("coffee.ppm"))
+    rgb = mvt.loadppm(mvt.data.path("coffee.ppm"))
     out = mvt.pnmfilt(rgb, flipper)
     assert out.dtype == np.uint8 and out.shape == rgb.shape
     np.testing.assert_array_equal(out, rgb[::-1])
@@ -182,10 +182,10 @@ def test_image_and_timeout_errors(flipper):
 
 @pytest.mark.skipif(shutil.which("pamflip") is None, reason="netpbm not installed")
 def test_netpbm_pamflip():
-    im = mvt.loadpgm(mvt._data.data_path("camera.pgm"))[:50, :70]
+    im = mvt.loadpgm(mvt.data.path("camera.pgm"))[:50, :70]
     np.testing.assert_array_equal(mvt.pnmfilt(im, "pamflip -lr"), im[:, ::-1])
     np.testing.assert_array_equal(mvt.pnmfilt(im, ["pamflip", "-cw"]), np.rot90(im, -1))
-    rgb = mvt.loadppm(mvt._data.data_path("chelsea.ppm"))[:40, :30]
+    rgb = mvt.loadppm(mvt.data.path("chelsea.ppm"))[:40, :30]
     np.testing.assert_array_equal(mvt.pnmfilt(rgb, "pamflip -tb"), rgb[::-1])
     deep = (np.arange(12, dtype=np.uint16) * 5000).reshape(3, 4)
     np.testing.assert_array_equal(mvt.pnmfilt(deep, "pamflip -lr"), deep[:, ::-1])
@@ -193,7 +193,7 @@ def test_netpbm_pamflip():
 
 @pytest.mark.skipif(shutil.which("pamthreshold") is None, reason="netpbm not installed")
 def test_netpbm_thresholds_give_bool_images():
-    im = mvt.loadpgm(mvt._data.data_path("coins.pgm"))
+    im = mvt.loadpgm(mvt.data.path("coins.pgm"))
     expected = im >= 128  # threshold 0.5 of maxval 255: 127.5
     np.testing.assert_array_equal(mvt.pnmfilt(im, "pamthreshold -simple -threshold 0.5"),
                                   expected)  # PAM BLACKANDWHITE
@@ -206,7 +206,7 @@ def test_netpbm_thresholds_give_bool_images():
 @pytest.mark.skipif(shutil.which("pnmrotate") is None, reason="netpbm not installed")
 def test_manual_example_pnmrotate():
     # rlena = pnmfilt(lena, 'pnmrotate 30'): the image grows to hold the rotated square
-    lena = mvt.loadpgm(mvt._data.data_path("camera.pgm"))[::4, ::4]  # 128 x 128
+    lena = mvt.loadpgm(mvt.data.path("camera.pgm"))[::4, ::4]  # 128 x 128
     out = mvt.pnmfilt(lena, "pnmrotate 30")
     side = 128 * (np.cos(np.pi / 6) + np.sin(np.pi / 6))  # 174.8
     assert out.ndim == 2 and abs(out.shape[0] - side) <= 3 and abs(out.shape[1] - side) <= 3

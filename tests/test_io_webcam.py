@@ -23,8 +23,8 @@ PIL = pytest.importorskip("PIL")
 from PIL import Image  # noqa: E402
 
 RNG = np.random.default_rng(3)
-RGB = mvt.loadppm(mvt._data.data_path("astronaut.ppm"))[100:148, 200:264]  # 48 x 64
-GREY = mvt.loadpgm(mvt._data.data_path("camera.pgm"))[:40, :30]
+RGB = mvt.loadppm(mvt.data.path("astronaut.ppm"))[100:148, 200:264]  # 48 x 64
+GREY = mvt.loadpgm(mvt.data.path("camera.pgm"))[:40, :30]
 # a top-to-bottom ramp: row 0 dark, so a vertical flip (as Release 2 did) would show
 RAMP = np.repeat(np.arange(0, 250, 10, dtype=np.uint8)[:, None], 8, axis=1)
 

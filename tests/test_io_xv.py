@@ -52,7 +52,7 @@ def wait_for(predicate, seconds: float = 15.0) -> bool:
 def test_shows_the_image_without_blocking_and_removes_the_file(tmp_path):
     out = tmp_path / "out"
     viewer = fake_viewer(tmp_path / "bin", "myviewer", out, sleep=2.0)
-    im = mvt.loadpgm(mvt._data.data_path("coins.pgm"))
+    im = mvt.loadpgm(mvt.data.path("coins.pgm"))
     t0 = time.monotonic()
     mvt.xv(im, [str(viewer), "-geometry", "+0+0"], linger=0)
     assert time.monotonic() - t0 < 1.5  # the viewer sleeps for 2 s; xv does not wait
@@ -71,7 +71,7 @@ def test_shows_the_image_without_blocking_and_removes_the_file(tmp_path):
 def test_colour_image_is_a_ppm(tmp_path):
     out = tmp_path / "out"
     viewer = fake_viewer(tmp_path / "bin", "v", out)
-    rgb = mvt.loadppm(mvt._data.data_path("chelsea.ppm"))
+    rgb = mvt.loadppm(mvt.data.path("chelsea.ppm"))
     mvt.xv(rgb, f"'{viewer}' --title 'a cat'", linger=0)  # a string is split with shlex
     assert wait_for(lambda: (out / "args").exists())
     args = (out / "args").read_text().split("\n")

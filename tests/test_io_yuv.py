@@ -243,7 +243,7 @@ def test_write_high_bit_depth_round_trip(tmp_path):
 
 
 def test_write_rgb_frames_and_header(tmp_path):
-    rgb = mvt.loadppm(mvt._data.data_path("astronaut.ppm"))[:64, :96]
+    rgb = mvt.loadppm(mvt.data.path("astronaut.ppm"))[:64, :96]
     path = tmp_path / "rgb.y4m"
     mvt.yuvwrite(path, np.stack([rgb, rgb[::-1]]), fps=25, chroma="444")
     assert path.read_bytes().startswith(b"YUV4MPEG2 W96 H64 F25:1 Ip A1:1 C444\nFRAME\n")

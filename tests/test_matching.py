@@ -15,7 +15,7 @@ from mvt._kernels import load
 
 
 def _camera():
-    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+    return mvt.loadpgm(mvt.data.path("camera.pgm"))
 
 
 def _zncc_def(a, b):

@@ -9,18 +9,18 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import mvt
-import mvt._data
+import mvt.data
 from mvt.monadic import ops
 
 
 @pytest.fixture(scope="module")
 def camera():
-    return mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+    return mvt.loadpgm(mvt.data.path("camera.pgm"))
 
 
 @pytest.fixture(scope="module")
 def astronaut():
-    return mvt.loadppm(mvt._data.data_path("astronaut.ppm"))
+    return mvt.loadppm(mvt.data.path("astronaut.ppm"))
 
 
 def test_doctests():

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import mvt
-from mvt._data import data_path
+from mvt.data import path as data_path
 from mvt.morphology import _network as network
 from mvt.morphology import morph, rank, stats, window
 from mvt.morphology._window import parse_se

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import mvt
-from mvt._data import data_path
+from mvt.data import path as data_path
 from mvt._kernels import load
 from mvt.io import FormatError
 

@@ -149,7 +149,7 @@ def test_nan_is_a_value(backend):
 
 @pytest.mark.parametrize("connect", [4, 8])
 def test_backends_agree_on_a_real_image(backend, connect):
-    im = mvt.loadpgm(mvt._data.data_path("coins.pgm"))[::3, ::3] > 100
+    im = mvt.loadpgm(mvt.data.path("coins.pgm"))[::3, ::3] > 100
     a = mvt.ilabel(im, connect, backend=backend)
     b = mvt.ilabel(im, connect, backend="python")
     np.testing.assert_array_equal(a.labels, b.labels)

@@ -30,7 +30,7 @@ def test_colordistance_ignores_brightness_and_dtype():
 
 
 def test_trainseg_then_colorseg_classifies_the_training_pixels():
-    rgb = mvt.loadppm(str(mvt._data.data_path("coffee.ppm")))[::8, ::8]
+    rgb = mvt.loadppm(str(mvt.data.path("coffee.ppm")))[::8, ::8]
     rng = np.random.default_rng(0)
     h, w = rgb.shape[:2]
     pix = np.column_stack([rng.integers(0, w, 30), rng.integers(0, h, 30)])

@@ -12,7 +12,7 @@ import mvt
 
 
 def test_uint8_one_bin_per_value():
-    im = mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+    im = mvt.loadpgm(mvt.data.path("camera.pgm"))
     n, x = mvt.ihist(im)
     assert n.shape == (256,) and x.shape == (256,) and n.dtype == np.int64
     np.testing.assert_array_equal(x, np.arange(256))
@@ -51,7 +51,7 @@ def test_float_bins_over_the_data_or_a_range():
 
 
 def test_colour_planes():
-    rgb = mvt.loadppm(str(mvt._data.data_path("astronaut.ppm")))
+    rgb = mvt.loadppm(str(mvt.data.path("astronaut.ppm")))
     n, x = mvt.ihist(rgb)
     assert n.shape == (256, 3)
     for p in range(3):

@@ -50,7 +50,7 @@ def test_one_cluster_is_the_mean():
 
 
 def test_manual_form_on_an_image_matches_plain_lloyd():
-    im = mvt.loadpgm(mvt._data.data_path("camera.pgm"))[::8, ::8]
+    im = mvt.loadpgm(mvt.data.path("camera.pgm"))[::8, ::8]
     c, s = mvt.kmeans(im, 4)
     assert s.shape == im.shape and c.shape == (4,)
     lo, hi = float(im.min()), float(im.max())

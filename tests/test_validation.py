@@ -7,7 +7,7 @@ import pytest
 pytest.importorskip("skimage")
 pytest.importorskip("cv2")
 
-from validation.harness import discover, run_check  # noqa: E402
+from mvt.validation.harness import discover, run_check  # noqa: E402
 
 CHECKS = discover()
 

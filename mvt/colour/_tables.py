@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .._data import data_path
+from ..data import path as data_path
 from .._util import describe
 
 __all__ = ["astm_g173", "check_wavelengths", "cie1931", "readonly", "to_nm"]

@@ -158,7 +158,7 @@ def irank(im: Any, order: int, se: Any, nbins: int | str = 256,
     The manual's example, order 12 of a 5x5 window (the median is order 13):
 
     >>> import mvt
-    >>> from mvt._data import data_path
+    >>> from mvt.data import path as data_path
     >>> lena = mvt.loadpgm(data_path("camera.pgm"))
     >>> ri = irank(lena, 12, np.ones((5, 5)))
     >>> ri.shape, ri.dtype

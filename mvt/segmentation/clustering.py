@@ -166,7 +166,7 @@ def kmeans(
     The manual segments an image into 4 grey levels:
 
     >>> import mvt
-    >>> im = mvt.loadpgm(mvt._data.data_path("camera.pgm"))
+    >>> im = mvt.loadpgm(mvt.data.path("camera.pgm"))
     >>> c, s = kmeans(im, 4)
     >>> s.shape, c.round(1).tolist()
     ((512, 512), [26.0, 112.7, 154.9, 205.4])

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 import mvt
-from mvt._data import data_path
-from validation.harness import check, compare
+from mvt.data import path as data_path
+from mvt.validation.harness import check, compare
 
 
 def _cases():

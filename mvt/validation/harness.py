@@ -18,7 +18,9 @@ import numpy as np
 
 __all__ = ["Row", "check", "compare", "discover", "run", "write_report"]
 
-REPORT_DIR = Path(__file__).resolve().parent / "report"
+# Where the report goes unless the caller names a folder: below the current directory, never
+# inside the installed package.
+DEFAULT_REPORT_DIR = Path("mvt-validation-report")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -101,7 +103,7 @@ def compare(
 
 
 def discover() -> dict[str, Callable[[], Iterable[Row]]]:
-    """Import every module of ``validation.checks`` and return the registered checks."""
+    """Import every module of ``mvt.validation.checks`` and return the registered checks."""
     from . import checks
 
     for info in pkgutil.iter_modules(checks.__path__):
@@ -128,7 +130,7 @@ def run(only: str | None = None) -> list[Row]:
     return rows
 
 
-def write_report(rows: list[Row], directory: Path = REPORT_DIR, elapsed: float = 0.0) -> Path:
+def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR, elapsed: float = 0.0) -> Path:
     """Write ``index.html`` and ``summary.json`` into ``directory``; return the HTML path."""
     directory.mkdir(parents=True, exist_ok=True)
     summary = [
@@ -198,9 +200,10 @@ tr.fail {{ background: #fdd; }} tr.intended {{ background: #ffd; }}
 def main(argv: list[str] | None = None) -> int:
     import argparse
 
-    parser = argparse.ArgumentParser(prog="python -m validation", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m mvt.validation", description=__doc__)
     parser.add_argument("-k", dest="only", help="run only checks whose name contains this")
-    parser.add_argument("-o", dest="out", type=Path, default=REPORT_DIR, help="report folder")
+    parser.add_argument("-o", "--output", dest="out", type=Path, default=DEFAULT_REPORT_DIR,
+                        help="the report's folder (default: ./mvt-validation-report)")
     args = parser.parse_args(argv)
     t0 = time.perf_counter()
     rows = run(args.only)

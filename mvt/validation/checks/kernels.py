@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 import mvt
-from validation.harness import check, compare
+from mvt.validation.harness import check, compare
 
 
 def _impulse_response(filter_func, w: int) -> np.ndarray:

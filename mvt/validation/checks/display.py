@@ -8,9 +8,9 @@ import math
 import numpy as np
 
 import mvt
-from mvt._data import data_path
+from mvt.data import path as data_path
 from mvt.display.show import _line_profile, _render
-from validation.harness import check, compare
+from mvt.validation.harness import check, compare
 
 
 def _images():

@@ -8,8 +8,8 @@ import warnings
 import numpy as np
 
 import mvt
-from mvt._data import data_path
-from validation.harness import check, compare
+from mvt.data import path as data_path
+from mvt.validation.harness import check, compare
 
 NM = 1e-9
 h, c, k = 6.62607015e-34, 299792458.0, 1.380649e-23   # exact SI values

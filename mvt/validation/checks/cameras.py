@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 import mvt
-from validation.harness import check, compare
+from mvt.validation.harness import check, compare
 
 
 def _lookat(c, target=(0.01, -0.02, 0.0), up=(0, 1, 0)):

@@ -17,8 +17,8 @@ import scipy.ndimage as ndi
 import scipy.stats
 
 import mvt
-from mvt._data import data_path
-from validation.harness import check, compare
+from mvt.data import path as data_path
+from mvt.validation.harness import check, compare
 
 CIRCLE = mvt.kcircle(3)
 SQUARE = np.ones((5, 5))

@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 
 import mvt
-from mvt._data import data_path
+from mvt.data import path as data_path
 from mvt.io.yuv import _rgb2yuv
-from validation.harness import Row, check, compare
+from mvt.validation.harness import Row, check, compare
 
 # OpenCV's YUV420 -> RGB works in 20-bit fixed point: its results are within one level of the
 # exactly rounded BT.601 conversion.

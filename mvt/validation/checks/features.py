@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 import mvt
-from mvt._data import data_path
-from validation.harness import check, compare
+from mvt.data import path as data_path
+from mvt.validation.harness import check, compare
 
 # Sobel as an x-derivative kernel, as skimage (ndi.sobel) and OpenCV (ksize=3) use
 _SOBEL = np.array([[1, 0, -1], [2, 0, -2], [1, 0, -1]], float)

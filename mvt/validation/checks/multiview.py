@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 import mvt
-from validation.harness import check, compare
+from mvt.validation.harness import check, compare
 
 
 def _homtest():

@@ -1,0 +1,26 @@
+"""mvt's validation against reference libraries (scikit-image, OpenCV, SciPy, colour-science).
+
+The checks ship with the package, so that a build made anywhere (a wheel on another platform, a
+source build with another compiler) can be checked where it is installed::
+
+    pip install "mvt-vision[validation]"    # the reference libraries
+    python -m mvt.validation -o report      # every check; report/index.html, report/summary.json
+
+``-o`` names the report's folder (default ``./mvt-validation-report``, below the current
+directory, never inside site-packages); ``-k TEXT`` runs only the checks whose name contains
+TEXT. The exit status is 1 if any comparison failed. ``make validate`` runs the same command into
+``validation/report``, and the test suite runs the same checks (``tests/test_validation.py``), so
+a check that fails fails the tests.
+
+Adding a check is a few lines in a module of ``mvt/validation/checks``::
+
+    from mvt.validation.harness import check, compare
+
+    @check
+    def kcircle_vs_disk():
+        for r in range(1, 8):
+            yield compare("kcircle", "skimage.morphology.disk(r)", f"r={r}",
+                          mvt.kcircle(r), skimage.morphology.disk(r), tolerance=0)
+
+A check yields :class:`~validation.harness.Row` objects (usually made by :func:`compare`).
+"""
