@@ -2,15 +2,40 @@
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
+# pipefail: a build piped through tools/build_progress.py still fails when it fails.
+SHELL := /bin/bash
+.SHELLFLAGS := -o pipefail -c
 # Keep in step with [build-system] requires in pyproject.toml (tests/test_packaging.py checks).
-BUILD_DEPS := "meson-python>=0.15" "meson>=1.1" ninja "pythran>=0.16" "numpy>=1.25"
+# Built against NumPy 2, the kernels also run on NumPy 1.25 and later.
+BUILD_DEPS := "meson-python>=0.15" "meson>=1.1" ninja "pythran>=0.16" "numpy>=2.0"
+WHEEL_DEPS := "build>=1" "auditwheel>=6" patchelf
+# The extras the test suite uses (the docs, coursework and Dask tests among them).
+TEST_EXTRAS := dev,docs,coursework,dask
+# SIMD=avx2 (or avx2,avx512) also builds those variants in an editable install; wheels build both.
+SIMD ?=
+WHEEL_SIMD := avx2,avx512
+# The oldest manylinux tag the kernels built here reach (docs/building.md says why this one).
+WHEEL_PLAT := manylinux_2_17_x86_64
 # An editable install with build isolation points its rebuild hook into a deleted temporary
-# environment, so the build requirements go into .venv and the install uses them.
-INSTALL := $(BIN)/pip install --no-build-isolation -e
+# environment, so the build requirements go into .venv and the install uses them. pip shows the
+# build's output only with -v: tools/build_progress.py turns it into a line per kernel.
+INSTALL := $(BIN)/pip install --no-build-isolation -v $(if $(SIMD),-Csetup-args=-Dsimd=$(SIMD)) -e
+PROGRESS := $(BIN)/python tools/build_progress.py
 # meson and ninja are found on PATH, at install time and by the editable rebuild hook.
 export PATH := $(abspath $(BIN)):$(PATH)
 
-.PHONY: test lab validate bench fuzz lint clean
+# `make test MVT_TEST_WHEEL=1` tests the wheel in dist/ (made by `make wheel`), installed into
+# .venv, instead of an editable build: CI compiles once and tests what users install. pytest then
+# runs without the source tree on sys.path (bin/pytest, not python -m pytest).
+ifeq ($(MVT_TEST_WHEEL),1)
+TEST_STAMP := $(VENV)/.dev-wheel
+PYTEST := MVT_TEST_INSTALLED=1 $(BIN)/pytest
+else
+TEST_STAMP := $(VENV)/.dev
+PYTEST := $(BIN)/python -m pytest
+endif
+
+.PHONY: test lab validate bench fuzz lint clean wheel
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -21,15 +46,35 @@ $(VENV)/.build-deps: $(BIN)/python
 	touch $@
 
 $(VENV)/.dev: $(VENV)/.build-deps pyproject.toml
-	$(INSTALL) '.[dev]'
+	$(INSTALL) '.[$(TEST_EXTRAS)]' 2>&1 | $(PROGRESS) build/install.log
+	rm -f $(VENV)/.dev-wheel
+	touch $@
+
+$(VENV)/.dev-wheel: $(VENV)/.build-deps pyproject.toml $(wildcard dist/*.whl)
+	@test -n "$(wildcard dist/*.whl)" || { echo "no wheel in dist/: run make wheel first"; exit 1; }
+	$(BIN)/pip uninstall --quiet --yes mvt-vision
+	$(BIN)/pip install --quiet "$(firstword $(wildcard dist/*.whl))[$(TEST_EXTRAS)]"
+	rm -f $(VENV)/.dev
 	touch $@
 
 $(VENV)/.lab: $(VENV)/.build-deps pyproject.toml
-	$(INSTALL) '.[lab]'
+	$(INSTALL) '.[lab]' 2>&1 | $(PROGRESS) build/install.log
 	touch $@
 
-test: $(VENV)/.dev
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+test: $(TEST_STAMP)
+	$(PYTEST) $(PYTEST_ARGS)
+
+# The sdist and a wheel with every SIMD build, built natively (no container: cibuildwheel's
+# configuration in pyproject.toml is for hosted runners), then repaired by auditwheel to
+# $(WHEEL_PLAT). The wheel is built from the sdist, so a file missing from the sdist fails here.
+wheel: $(VENV)/.build-deps
+	$(BIN)/pip install --quiet $(WHEEL_DEPS)
+	rm -rf dist build/dist
+	$(BIN)/python -m build --no-isolation --outdir build/dist -Csetup-args=-Dsimd=$(WHEEL_SIMD) \
+		-Cbuild-dir=$(abspath build/wheel) . 2>&1 | $(PROGRESS) build/wheel.log
+	$(BIN)/auditwheel repair --plat $(WHEEL_PLAT) --wheel-dir dist build/dist/*.whl
+	cp build/dist/*.tar.gz dist/
+	@ls -l dist
 
 # JupyterLab refuses to start as root without --allow-root (containers and CI machines run as root).
 LAB_FLAGS := $(if $(filter 0,$(shell id -u)),--allow-root)
@@ -37,18 +82,18 @@ LAB_FLAGS := $(if $(filter 0,$(shell id -u)),--allow-root)
 lab: $(VENV)/.lab
 	$(BIN)/jupyter lab $(LAB_FLAGS) notebooks/
 
-validate: $(VENV)/.dev
+validate: $(TEST_STAMP)
 	$(BIN)/python -m mvt.validation -o validation/report
 
-bench: $(VENV)/.dev
+bench: $(TEST_STAMP)
 	$(BIN)/python -m pytest benchmarks --benchmark-only --benchmark-columns=median,iqr,rounds \
 		--benchmark-sort=name -p no:randomly $(PYTEST_ARGS)
 
-fuzz: $(VENV)/.dev
+fuzz: $(TEST_STAMP)
 	MVT_FUZZ_EXAMPLES=200000 $(BIN)/python -m pytest tests -m fuzz $(PYTEST_ARGS)
 
-lint: $(VENV)/.dev
-	$(BIN)/ruff check mvt tests validation benchmarks
+lint: $(TEST_STAMP)
+	$(BIN)/ruff check mvt tests benchmarks tools
 
 clean:
-	rm -rf build validation/report .pytest_cache .benchmarks
+	rm -rf build dist validation/report .pytest_cache .benchmarks

@@ -4,16 +4,29 @@ project('mvt', version: '0.1.0', meson_version: '>= 1.1',
 py = import('python').find_installation(pure: false)
 fs = import('fs')
 
-# The compiled kernels are optional: without a C++ compiler or pythran, the plain Python
-# copies of the same sources are installed and used (mvt.BACKEND == 'python').
-have_cpp = add_languages('cpp', native: false, required: get_option('pythran'))
+# The compiled kernels need a C++17 compiler and pythran. Without them the build stops and says
+# what to install, unless the plain kernels were asked for (-Dpythran=disabled): a silent fallback
+# to them made every notebook 100-3000x slower.
+if get_option('pythran').disabled()
+  have_cpp = false
+else
+  have_cpp = add_languages('cpp', native: false, required: false)
+endif
+if get_option('pythran').enabled() and not have_cpp
+  error('''mvt compiles its kernels with a C++17 compiler, and none was found.
+Either install the prebuilt wheel (pip install mvt-vision: no compiler needed),
+or install a C++ compiler (Debian/Ubuntu: apt-get install g++; Fedora: dnf install gcc-c++;
+macOS: xcode-select --install; Windows: Visual Studio Build Tools) and build again,
+or build the plain Python/NumPy kernels, which are much slower, with -Dpythran=disabled
+(pip install . -Csetup-args=-Dpythran=disabled).''')
+endif
 # pythran is run through the build's own Python, not looked up on PATH: the editable rebuild
 # hook may reconfigure from a shell whose PATH lacks the virtual environment.
 have_pythran = run_command(py, ['-c', 'import pythran'], check: false).returncode() == 0
 if get_option('pythran').enabled() and not have_pythran
-  error('-Dpythran=enabled, but ' + py.full_path() + ' cannot import pythran')
+  error('-Dpythran=enabled, but ' + py.full_path() + ' cannot import pythran (pip install pythran)')
 endif
-use_pythran = have_cpp and have_pythran and not get_option('pythran').disabled()
+use_pythran = have_cpp and have_pythran
 pythran = [py, '-m', 'pythran.run']
 if use_pythran
   incdir_numpy = run_command(py, ['-c', 'import numpy; print(numpy.get_include())'],
@@ -32,4 +45,4 @@ if use_pythran
 endif
 
 subdir('mvt')
-summary({'pythran kernels': use_pythran}, section: 'mvt')
+summary({'pythran kernels': use_pythran, 'SIMD builds': get_option('simd')}, section: 'mvt')

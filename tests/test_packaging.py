@@ -6,6 +6,7 @@ import ast
 import re
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +14,8 @@ import pytest
 
 import mvt
 
+# a working directory outside the tree, so that `python -c` imports the installed mvt
+OUTSIDE = tempfile.gettempdir()
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -69,7 +72,8 @@ def test_each_name_lives_in_its_subpackage():
 def test_import_is_cheap():
     # `import mvt` must not import numpy's users: the chapters load on first use.
     code = "import sys, mvt; print(sorted(m for m in sys.modules if m.startswith('mvt')))"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    out = subprocess.run([sys.executable, "-c", code], cwd=OUTSIDE, capture_output=True,
+                         text=True, check=True)
     assert out.stdout.strip() == "['mvt']"
 
 
@@ -79,34 +83,44 @@ def test_backend_is_reported():
     assert mvt.SIMD in levels
 
 
-def _listed(name: str) -> list[str]:
+def _simd_gain() -> dict[str, list[str]]:
+    """mvt/_kernels/meson.build's simd_gain: the kernels that may be built for each level."""
     text = (ROOT / "mvt" / "_kernels" / "meson.build").read_text()
-    return re.findall(r"'(\w+)'", re.search(name + r" = \[(.*?)\]", text, re.S).group(1))
+    block = re.search(r"simd_gain = \{(.*?)\n\}", text, re.S).group(1)
+    return {level: re.findall(r"'(\w+)'", names)
+            for level, names in re.findall(r"'(\w+)': \[([^\]]*)\]", block)}
 
 
 def test_simd_builds_load_where_the_processor_runs_them():
-    from mvt._kernels import _compiled, load
+    from mvt._kernels import _SIMD_BUILDS, _compiled, load
 
+    gain = _simd_gain()
+    assert gain["avx2"] and set(gain["avx512"]) <= set(gain["avx2"])
+    # the build wrote down exactly what meson.build lists, for the levels it was asked for
+    assert {level: list(ks) for level, ks in _SIMD_BUILDS.items()} == {
+        level: gain[level] for level in _SIMD_BUILDS}
     if mvt.SIMD not in ("avx2", "avx512"):
         pytest.skip(f"SIMD is {mvt.SIMD!r}")
-    simd, avx512 = _listed("simd_kernels"), _listed("avx512_kernels")
-    assert simd and avx512 and set(avx512) <= set(simd)
-    for k in simd:
-        best = "avx512" if mvt.SIMD == "avx512" and k in avx512 else "avx2"
+    for k in _SIMD_BUILDS["avx2"]:
+        best = "avx512" if mvt.SIMD == "avx512" and k in _SIMD_BUILDS.get("avx512", ()) else "avx2"
         assert load(k).__name__ == f"mvt._kernels.{k}_{best}", k
         assert load(k, "pythran-avx2").__name__ == f"mvt._kernels.{k}_avx2", k
         assert load(k, "pythran-baseline").__name__ == f"mvt._kernels.{k}", k
         assert _compiled(k) is not None
+    # a kernel without SIMD builds is the baseline one on every level
+    plain = next(k for k in ("_pnm", "_label", "_hough") if k not in gain["avx2"])
+    assert load(plain).__name__ == f"mvt._kernels.{plain}"
 
 
 @pytest.mark.parametrize("cap", ["baseline", "avx2"])
 def test_simd_flag_caps_the_builds(cap):
     from mvt._kernels import _LEVELS
 
-    kernel = _listed("avx512_kernels")[0]
+    kernel = _simd_gain()["avx512"][0]
     code = f"import mvt, mvt._kernels as K; print(mvt.SIMD, K.load('{kernel}').__name__)"
     env = {"MVT_SIMD": cap, "PATH": "/usr/bin:/bin"}
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+    out = subprocess.run([sys.executable, "-c", code], cwd=OUTSIDE, capture_output=True,
+                         text=True, env=env,
                          check=True)
     if mvt.BACKEND != "pythran":
         expected = f"none mvt._kernels.{kernel}_py"
@@ -120,7 +134,8 @@ def test_simd_flag_caps_the_builds(cap):
 def test_pure_python_flag_forces_plain_kernels():
     code = "import mvt; print(mvt.BACKEND)"
     env = {"MVT_PURE_PYTHON": "1", "PATH": "/usr/bin:/bin"}
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+    out = subprocess.run([sys.executable, "-c", code], cwd=OUTSIDE, capture_output=True,
+                         text=True, env=env,
                          check=True)
     assert out.stdout.strip() == "python"
 

@@ -99,9 +99,10 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     elif backend == "pythran-baseline":
         top = 0
     for level in reversed(_LEVELS[1:top + 1]):
-        module = _compiled(f"{name}_{level}")
-        if module is not None:
-            return module  # else: a kernel with narrower builds only
+        if name in _SIMD_BUILDS.get(level, ()):
+            module = _compiled(f"{name}_{level}")
+            if module is not None:
+                return module
     module = _compiled(name)
     if module is None:
         raise ImportError(
@@ -129,6 +130,18 @@ def _decide_backend() -> str:
 BACKEND: str = _decide_backend()
 
 
+def _simd_builds() -> dict[str, tuple[str, ...]]:
+    """The kernels built for each SIMD level, as meson wrote them into ``_builds.py``."""
+    try:
+        from ._builds import SIMD_BUILDS
+    except ImportError:  # a source tree used without a build: the baseline only
+        return {}
+    return {level: tuple(names) for level, names in SIMD_BUILDS.items() if names}
+
+
+_SIMD_BUILDS = _simd_builds()
+
+
 def _decide_simd() -> str:
     if BACKEND != "pythran":
         return "none"
@@ -139,7 +152,9 @@ def _decide_simd() -> str:
     except ImportError:  # not x86-64, or built without the SIMD variants
         return "baseline"
     runs = [True, _cpu.avx2(), _cpu.avx2() and _cpu.avx512()]
-    return _LEVELS[max(i for i in range(cap + 1) if runs[i])]
+    # a level counts only if the build has it (a source build may have AVX2 and not AVX-512)
+    return _LEVELS[max(i for i in range(cap + 1)
+                       if runs[i] and (i == 0 or _LEVELS[i] in _SIMD_BUILDS))]
 
 
 SIMD: str = _decide_simd()

@@ -20,14 +20,23 @@ kernels = [
   '_moments',
 ]
 
-# The kernels whose loops gain from wider vectors are also compiled with AVX2 on x86-64, as
-# NAME_avx2, and those of avx512_kernels with AVX-512 F/CD/DQ/BW/VL (512-bit vectors; xsimd
-# wants DQ with BW) as NAME_avx512;
-# load() imports the widest build that _cpu says the processor runs, so a wheel still runs on
-# every x86-64 processor. -ffp-contract=off: no fused multiply-adds, so all builds (and the
-# plain Python) round alike.
-simd_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny', '_mono']
-avx512_kernels = ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny', '_mono']
+# The kernels whose loops gain from wider vectors can also be compiled for AVX2 (NAME_avx2) and
+# AVX-512 F/CD/DQ/BW/VL (NAME_avx512; xsimd wants DQ with BW) on x86-64, when -Dsimd asks for the
+# level (wheels: -Dsimd=avx2,avx512; a source build by default builds the baseline only, which
+# every x86-64 processor runs). load() imports the widest build that _cpu says the processor runs.
+# A kernel is listed for a level only where a benchmark showed it >= 15 % faster than the next
+# narrower build (mvt/_kernels/README.md has the numbers): every other variant would cost compile
+# time for nothing. -ffp-contract=off: no fused multiply-adds, so all builds (and the plain
+# Python) round alike.
+simd_gain = {
+  'avx2': ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny', '_mono'],
+  'avx512': ['_match', '_rank'],
+}
+simd_flags = {
+  'avx2': ['-mavx2'],
+  'avx512': ['-mavx512f', '-mavx512cd', '-mavx512dq', '-mavx512bw', '-mavx512vl',
+             '-mprefer-vector-width=512'],
+}
 simd_builds = {}
 # No errno from sqrt: without it gcc guards each square root with a branch, which keeps the
 # loop scalar (the results are the same).
@@ -36,17 +45,25 @@ if use_pythran
   cxx = meson.get_compiler('cpp')
   kernel_args = cxx.get_supported_arguments(['-fno-math-errno'])
 endif
-if use_pythran and host_machine.cpu_family() == 'x86_64'
-  if cxx.has_argument('-mavx2') and cxx.has_argument('-ffp-contract=off')
-    simd_builds += {'avx2': ['-mavx2', '-ffp-contract=off']}
-    py.extension_module('_cpu', '_cpu.cpp', install: true, subdir: 'mvt/_kernels')
-    avx512 = ['-mavx512f', '-mavx512cd', '-mavx512dq', '-mavx512bw', '-mavx512vl',
-              '-mprefer-vector-width=512']
-    if cxx.has_multi_arguments(avx512)
-      simd_builds += {'avx512': avx512 + ['-ffp-contract=off']}
+if use_pythran and host_machine.cpu_family() == 'x86_64' and get_option('simd').length() > 0
+  foreach level : get_option('simd')
+    args = simd_flags[level] + ['-ffp-contract=off']
+    if not cxx.has_multi_arguments(args)
+      error('-Dsimd=' + level + ': the C++ compiler does not take ' + ' '.join(args))
     endif
-  endif
+    simd_builds += {level: args}
+  endforeach
+  py.extension_module('_cpu', '_cpu.cpp', install: true, subdir: 'mvt/_kernels')
 endif
+variant = [py, files('../../tools/pythran_variant.py')]
+# What was built for which level, for load() and mvt.SIMD (no failed imports to find out).
+built = []
+foreach level, args : simd_builds
+  built += '\'@0@\': @1@'.format(level, simd_gain[level])
+endforeach
+configure_file(output: '_builds.py', install: true, install_dir: py.get_install_dir() / 'mvt' / '_kernels',
+               configuration: {'BUILDS': '{' + ', '.join(built) + '}'},
+               input: '_builds.py.in')
 
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')
 foreach k : kernels
@@ -58,11 +75,11 @@ foreach k : kernels
     py.extension_module(k, cpp, dependencies: pythran_dep, cpp_args: kernel_args,
                         override_options: ['optimization=3'], install: true, subdir: 'mvt/_kernels')
     foreach level, args : simd_builds
-      if simd_kernels.contains(k) and (level == 'avx2' or avx512_kernels.contains(k))
-        # pythran names the module after its output file: PyInit_NAME_avx2
-        simd_cpp = custom_target(k + '_' + level + '_cpp', input: k + '.py',
+      if simd_gain[level].contains(k)
+        # the same C++ under the names NAME_level (PyInit_NAME_level, its own namespace)
+        simd_cpp = custom_target(k + '_' + level + '_cpp', input: cpp,
                                  output: k + '_' + level + '.cpp',
-                                 command: [pythran, '-E', '@INPUT@', '-o', '@OUTPUT@'])
+                                 command: variant + [k, level, '@INPUT@', '@OUTPUT@'])
         py.extension_module(k + '_' + level, simd_cpp, dependencies: pythran_dep,
                             cpp_args: kernel_args + args, override_options: ['optimization=3'],
                             install: true, subdir: 'mvt/_kernels')

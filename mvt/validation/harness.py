@@ -130,7 +130,8 @@ def run(only: str | None = None) -> list[Row]:
     return rows
 
 
-def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR, elapsed: float = 0.0) -> Path:
+def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR,
+                 elapsed: float = 0.0) -> Path:
     """Write ``index.html`` and ``summary.json`` into ``directory``; return the HTML path."""
     directory.mkdir(parents=True, exist_ok=True)
     summary = [
