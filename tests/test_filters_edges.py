@@ -12,6 +12,7 @@ import mvt
 import mvt.data
 from mvt._kernels import load
 from mvt.filters import canny, crossings
+from mvt.filters._conv import kernel_input
 
 
 @pytest.fixture(scope="module")
@@ -163,7 +164,7 @@ def _reference_edges(im, sigma):
     return canny._nms(gx, gy, np.sqrt(gx * gx + gy * gy))
 
 
-@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.float64])
+@pytest.mark.parametrize("dtype", [np.uint8, np.float64])  # the dtypes the kernel exports
 def test_edges_kernel_matches_numpy_reference(backend, dtype, camera):
     rng = np.random.default_rng(11)
     images = [camera[200:260, 100:171], rng.random((17, 23)) * 200, np.zeros((6, 7)),
@@ -183,11 +184,16 @@ def test_edges_kernel_matches_numpy_reference(backend, dtype, camera):
                 assert top == best
 
 
-def test_edges_kernel_sums_in_double_precision(backend):
-    # float32 pixels are widened before they are weighted: the same result as float64 pixels
-    im = np.random.default_rng(3).random((30, 41)).astype(np.float32)
-    np.testing.assert_array_equal(_edges(backend, im, 1.0)[0],
-                                  _edges(backend, im.astype(np.float64), 1.0)[0])
+@pytest.mark.parametrize("dtype", [np.float32, np.uint16, np.int32, np.bool_])
+def test_other_dtypes_give_the_edges_of_their_float64_copy(dtype, camera):
+    # pixels are widened before they are weighted: the same result as float64 pixels, and the
+    # same as the NumPy steps on the image as it is
+    im = (camera[100:160, 50:131] > 100) if dtype is np.bool_ else camera[100:160, 50:131]
+    im = im.astype(dtype) * (1 if dtype is np.bool_ else 7)
+    im = im.astype(dtype)
+    np.testing.assert_array_equal(mvt.icanny(im), mvt.icanny(im.astype(np.float64)))
+    out, _ = _edges(None, np.ascontiguousarray(kernel_input(im)), 1.0)
+    np.testing.assert_array_equal(out, _reference_edges(im, 1.0))
 
 
 def test_nms_hand_case():

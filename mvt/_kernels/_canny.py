@@ -14,8 +14,6 @@ import numpy as np
 
 
 #pythran export edges(uint8[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))
-#pythran export edges(uint16[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))
-#pythran export edges(float32[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
 #pythran export edges(float64[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
 def edges(im, ks, kd, y0, y1, out):
     """out[y0:y1] = the gradient magnitude where it is a maximum along the gradient direction,

@@ -29,15 +29,11 @@ would otherwise compile each function again for every combination of transposed 
 
 #pythran export min_runs(uint8[:,:] order(C),int64[:],int64[:],int64[:],uint8[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],uint8[:,:] order(C))  # noqa: E501
 #pythran export min_runs(uint16[:,:] order(C),int64[:],int64[:],int64[:],uint16[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],uint16[:,:] order(C))  # noqa: E501
-#pythran export min_runs(int32[:,:] order(C),int64[:],int64[:],int64[:],int32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],int32[:,:] order(C))  # noqa: E501
 #pythran export min_runs(int64[:,:] order(C),int64[:],int64[:],int64[:],int64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],int64[:,:] order(C))  # noqa: E501
-#pythran export min_runs(float32[:,:] order(C),int64[:],int64[:],int64[:],float32[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],float32[:,:] order(C))  # noqa: E501
 #pythran export min_runs(float64[:,:] order(C),int64[:],int64[:],int64[:],float64[:],bool,bool,bool,int64[:,:] order(C),int64[:,:] order(C),int,float64[:],float64[:,:] order(C))  # noqa: E501
 #pythran export min_cols(uint8[:,:] order(C), int, uint8[:,:] order(C))
 #pythran export min_cols(uint16[:,:] order(C), int, uint16[:,:] order(C))
-#pythran export min_cols(int32[:,:] order(C), int, int32[:,:] order(C))
 #pythran export min_cols(int64[:,:] order(C), int, int64[:,:] order(C))
-#pythran export min_cols(float32[:,:] order(C), int, float32[:,:] order(C))
 #pythran export min_cols(float64[:,:] order(C), int, float64[:,:] order(C))
 #pythran export sum_rows(float64[:,:] order(C), int, float64[:,:] order(C))
 #pythran export sum_cols(float64[:,:] order(C), int, float64[:,:] order(C))

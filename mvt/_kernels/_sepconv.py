@@ -24,8 +24,6 @@ import numpy as np
 
 #pythran export sepconv(float64[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
 #pythran export sepconv(uint8[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
-#pythran export sepconv(uint16[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
-#pythran export sepconv(float32[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
 def sepconv(im, kcol, krow, replicate, step, yo0, out):
     h, w = im.shape
     nc = kcol.shape[0]

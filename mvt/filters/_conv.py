@@ -33,12 +33,15 @@ def conv2(im: np.ndarray, k: np.ndarray) -> np.ndarray:
 
 
 # the dtypes the compiled kernels read as they are (others are converted to float64 first)
-_KERNEL_DTYPES = (np.float64, np.float32, np.uint8, np.uint16)
+# The kernels read each pixel as float64 before any arithmetic, so an image of another dtype
+# gives the same numbers as its float64 copy; each exported dtype is compiled again, and uint16
+# and float32 cost more compile time than their one extra conversion pass.
+_KERNEL_DTYPES = (np.float64, np.uint8)
 
 
 def kernel_input(im: np.ndarray) -> np.ndarray:
-    """``im`` in a dtype the compiled filter kernels read exactly: bool as uint8 (a view), the
-    kernel dtypes as they are, any other as a float64 copy."""
+    """``im`` in a dtype the compiled filter kernels read exactly: bool as uint8 (a view),
+    uint8 and float64 as they are, any other as a float64 copy."""
     if im.dtype == np.bool_:
         return im.view(np.uint8)
     return im if im.dtype in _KERNEL_DTYPES else im.astype(np.float64)

@@ -342,7 +342,7 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
 
     kernel = load("_sepconv")
     g = _gauss1d(sigma)
-    source = kernel_input(im)   # uint8 ... float32 read as they are, exactly
+    source = kernel_input(im)   # uint8 and float64 as they are, others as exact float64
 
     def levels(plane: np.ndarray) -> list[np.ndarray]:
         # the kernel called directly: the small levels cost little more than their call

@@ -34,9 +34,10 @@ _TALL = 9
 # min_runs keeps the reduced rows of the last n padded rows; an element whose ring would be
 # larger than this is done in bands of rows, each band's minimum taken with the ones before.
 _RING_BYTES = 8 << 20
-# Working dtypes of the kernel, and how every other dtype maps onto one of them exactly.
-_KERNEL_DTYPES = {np.dtype(t) for t in (np.uint8, np.uint16, np.int32, np.int64, np.float32,
-                                          np.float64)}
+# Working dtypes of the kernel, and how every other dtype maps onto one of them exactly. Four, not
+# six: each dtype the kernel exports is compiled again (int32 and float32 images cost one exact
+# conversion each way instead).
+_KERNEL_DTYPES = {np.dtype(t) for t in (np.uint8, np.uint16, np.int64, np.float64)}
 
 
 def _to_work(plane: np.ndarray) -> np.ndarray:
@@ -49,8 +50,8 @@ def _to_work(plane: np.ndarray) -> np.ndarray:
     if dt == np.uint64:
         return (plane ^ np.uint64(1 << 63)).view(np.int64)
     if dt.kind == "f":
-        return plane.astype(np.float32)  # float16
-    return plane.astype(np.int64 if dt == np.uint32 else np.int32)
+        return plane.astype(np.float64)  # float16, float32: exact
+    return plane.astype(np.int64)  # int8 ... int32, uint32: exact
 
 
 def _from_work(work: np.ndarray, dt: np.dtype) -> np.ndarray:
