@@ -15,7 +15,7 @@ TEST_EXTRAS := dev,docs,coursework,dask
 SIMD ?=
 WHEEL_SIMD := avx2,avx512
 # The oldest manylinux tag the kernels built here reach (docs/building.md says why this one).
-WHEEL_PLAT := manylinux_2_17_x86_64
+WHEEL_PLAT := manylinux_2_31_x86_64
 # An editable install with build isolation points its rebuild hook into a deleted temporary
 # environment, so the build requirements go into .venv and the install uses them. pip shows the
 # build's output only with -v: tools/build_progress.py turns it into a line per kernel.

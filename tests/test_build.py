@@ -81,3 +81,32 @@ def test_the_variant_renames_the_module_its_init_and_its_namespace():
 def test_the_variant_refuses_unexpected_cpp():
     with pytest.raises(SystemExit, match="unexpected C\\+\\+"):
         pythran_variant.rename(CPP.replace("/* m_name */", ""), "_k", "avx2")
+
+
+def test_the_build_progress_names_each_kernel_and_keeps_the_whole_log(tmp_path):
+    lines = [
+        "  + meson compile",
+        "WARNING: Location 'file:///opt/x' is ignored",
+        "  [1/60] Generating mvt/_kernels/_canny_cpp with a custom command",
+        "  [2/60] Generating mvt/_kernels/_canny_avx2_cpp with a custom command",
+        "  [3/60] Compiling C++ object mvt/_kernels/_morph_avx2.cpython-311-x86_64-linux-gnu.so"
+        ".p/meson-generated_..__morph_avx2.cpp.o",
+        "  [4/60] Linking target mvt/_kernels/_pnm.cpython-311-x86_64-linux-gnu.so",
+        "  [5/60] Copying file mvt/_kernels/_pnm_py.py",
+        "../mvt/_kernels/x.cpp:1:1: error: expected unqualified-id",
+        "Successfully installed mvt-vision-0.1.0",
+    ]
+    log = tmp_path / "build.log"
+    out = subprocess.run([sys.executable, str(ROOT / "tools" / "build_progress.py"), str(log)],
+                         input="\n".join(lines) + "\n", capture_output=True, text=True, check=True)
+    shown = [re.sub(r"  \(\d+ s\)$", "", line) for line in out.stdout.splitlines()]
+    assert shown == [
+        "[1/60] translating kernel _canny",
+        "[2/60] translating kernel _canny (avx2)",
+        "[3/60] compiling kernel _morph (avx2)",
+        "[4/60] linking kernel _pnm",
+        "../mvt/_kernels/x.cpp:1:1: error: expected unqualified-id",
+        "Successfully installed mvt-vision-0.1.0",
+        f"the whole build log: {log}",
+    ]
+    assert log.read_text().splitlines() == lines

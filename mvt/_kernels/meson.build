@@ -2,22 +2,24 @@
 # installed unchanged as mvt._kernels.NAME_py, the plain-Python fallback (MVT_PURE_PYTHON=1).
 # Add a kernel here only after it compiles by hand (see mvt/_kernels/README.md): a kernel that does
 # not compile breaks the editable build, and so every `import mvt`.
+# Longest compile first (measured, .ninja_log): on two cores the build then ends with the short
+# ones instead of one core idling while the other compiles _canny or _morph alone.
 kernels = [
-  '_pnm',
   '_canny',
-  '_sepconv',
-  '_mono',
-  '_sobel',
-  '_laplace',
-  '_hough',
-  '_harris',
-  '_match',
   '_morph',
   '_rank',
-  '_colour',
-  '_label',
+  '_sepconv',
   '_regions',
+  '_match',
+  '_harris',
+  '_sobel',
+  '_laplace',
+  '_label',
+  '_mono',
+  '_hough',
   '_moments',
+  '_colour',
+  '_pnm',
 ]
 
 # The kernels whose loops gain from wider vectors can also be compiled for AVX2 (NAME_avx2) and
