@@ -1,8 +1,9 @@
 """Shared test set-up.
 
 - ``backend`` fixture: runs a test once with each kernel backend that is available
-  (``mvt._kernels.load(name, backend)``); with ``MVT_REQUIRE_COMPILED=1`` the compiled ones must
-  be. Where the AVX2 builds run, ``"pythran"`` is those and ``"pythran-baseline"`` the others.
+  (``mvt._kernels.load(name, backend)``): the compiled ones, the vectorised ``"numpy"`` and the
+  interpreted ``"python"``; with ``MVT_REQUIRE_COMPILED=1`` the compiled ones must be. Where the
+  AVX2 builds run, ``"pythran"`` is those and ``"pythran-baseline"`` the others.
 - hypothesis profiles: ``default`` for ``make test``, ``fuzz`` (``MVT_FUZZ_EXAMPLES``) for
   ``make fuzz``.
 """
@@ -32,14 +33,14 @@ def pytest_configure(config):
 def _backends() -> list[str]:
     from mvt._kernels import SIMD, _compiled
 
-    names = ["python"]
+    names = ["numpy", "python"]
     if _compiled("_pnm") is not None or os.environ.get("MVT_REQUIRE_COMPILED") == "1":
         names.insert(0, "pythran")
         # "pythran" is the widest build the processor runs: test the narrower ones too
         if SIMD == "avx512":
             names.insert(1, "pythran-avx2")
         if SIMD in ("avx2", "avx512"):
-            names.insert(-1, "pythran-baseline")
+            names.insert(-2, "pythran-baseline")
     return names
 
 

@@ -32,9 +32,11 @@ from __future__ import annotations
 import functools
 import importlib
 import importlib.machinery
+import logging
 import operator
 import os
 import threading
+import warnings
 from collections.abc import Callable
 from types import ModuleType
 
@@ -42,7 +44,9 @@ __all__ = ["BACKEND", "BACKENDS", "SIMD", "get_num_threads", "load", "run_bands"
            "set_num_threads"]
 
 # the names load() takes
-BACKENDS = ("pythran", "pythran-avx2", "pythran-baseline", "python")
+BACKENDS = ("pythran", "pythran-avx2", "pythran-baseline", "numpy", "python")
+# the names MVT_BACKEND takes
+_CHOOSABLE = ("pythran", "numpy", "python")
 # SIMD levels, narrowest first, and the suffix of their builds
 _LEVELS = ("baseline", "avx2", "avx512")
 
@@ -70,6 +74,10 @@ def _plain(name: str) -> ModuleType:
     return importlib.import_module(f"{__name__}.{name}_py")
 
 
+def _numpy(name: str) -> ModuleType:
+    return importlib.import_module(f"{__name__}.{name}_np")
+
+
 def load(name: str, backend: str | None = None) -> ModuleType:
     """Return the kernel module ``name`` for ``backend`` (default: :data:`BACKEND`).
 
@@ -77,20 +85,37 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     ----------
     name : str
         Kernel module name, e.g. ``"_pnm"``.
-    backend : {"pythran", "pythran-avx2", "pythran-baseline", "python"}, optional
+    backend : {"pythran", "pythran-avx2", "pythran-baseline", "numpy", "python"}, optional
         Ask for one backend explicitly (the tests compare them). ``"pythran"`` is the fastest
         build this processor runs (as :data:`SIMD` says); ``"pythran-avx2"`` the fastest at
-        most AVX2; ``"pythran-baseline"`` the build for every processor of the architecture.
+        most AVX2; ``"pythran-baseline"`` the build for every processor of the architecture;
+        ``"numpy"`` the vectorised NumPy/SciPy module ``NAME_np``; ``"python"`` the kernel
+        source run by the interpreter (``NAME_py``).
+
+    Returns
+    -------
+    module
+        A module with the functions of ``mvt/_kernels/NAME.py``, same signatures and results.
 
     Raises
     ------
     ImportError
         If the compiled kernel is asked for (or required by ``MVT_REQUIRE_COMPILED``) and was not
         built.
+    ValueError
+        If ``backend`` is not one of :data:`BACKENDS`.
+
+    Examples
+    --------
+    >>> from mvt._kernels import load
+    >>> load("_laplace", "numpy").__name__
+    'mvt._kernels._laplace_np'
     """
     backend = BACKEND if backend is None else backend
     if backend == "python":
         return _plain(name)
+    if backend == "numpy":
+        return _numpy(name)
     if backend not in BACKENDS:
         raise ValueError(f"load: backend must be one of {BACKENDS}, got {backend!r}")
     top = _LEVELS.index(SIMD) if SIMD in _LEVELS else 0
@@ -106,31 +131,63 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     if module is None:
         raise ImportError(
             f"mvt: the compiled kernel mvt._kernels.{name} is not built; rebuild mvt with a C++ "
-            "compiler and pythran, or set MVT_PURE_PYTHON=1 to use the plain Python kernels"
+            "compiler and pythran, or set MVT_BACKEND=numpy to use the NumPy kernels"
         )
     return module
 
 
+# What the plain backends cost, measured at 512x512 against the compiled kernels
+# (benchmarks/bench_backends.py): the warning says it.
+_NUMPY_COST = "1.0-4.5x (up to 10x) slower than the compiled kernels"
+
+_NOT_COMPILED = (
+    "mvt: the compiled kernels are not built, so mvt runs its NumPy kernels, {cost} "
+    "on a 512x512 image (a few functions more). To fix it, install the wheel "
+    "(`pip install mvt-vision`), or install a C++ compiler and rebuild mvt from source "
+    "(`pip install --force-reinstall --no-binary mvt-vision mvt-vision`, or `pip install .` "
+    "in a clone). Set MVT_BACKEND=numpy to choose this backend and silence this warning."
+)
+
+
+def _chosen() -> str | None:
+    """The backend the user chose by environment variable, or None."""
+    name = os.environ.get("MVT_BACKEND", "").strip().lower()
+    if name:
+        if name not in _CHOOSABLE:
+            raise ValueError(f"mvt: MVT_BACKEND must be one of {_CHOOSABLE} (MVT_SIMD caps the "
+                             f"compiled build), got {name!r}")
+        if _flag("MVT_PURE_PYTHON") and name != "python":
+            raise ValueError(f"mvt: MVT_PURE_PYTHON=1 and MVT_BACKEND={name} disagree")
+        return name
+    return "python" if _flag("MVT_PURE_PYTHON") else None
+
+
 def _decide_backend() -> str:
-    if _flag("MVT_PURE_PYTHON"):
+    chosen = _chosen()
+    if chosen is not None and not chosen.startswith("pythran"):
         if _flag("MVT_REQUIRE_COMPILED"):
-            raise ImportError("mvt: MVT_PURE_PYTHON and MVT_REQUIRE_COMPILED are both set")
-        return "python"
+            raise ImportError(f"mvt: MVT_BACKEND={chosen} (or MVT_PURE_PYTHON) and "
+                              "MVT_REQUIRE_COMPILED are both set")
+        return chosen
     if _compiled("_pnm") is not None:
         return "pythran"
-    if _flag("MVT_REQUIRE_COMPILED"):
+    if chosen is not None or _flag("MVT_REQUIRE_COMPILED"):
         raise ImportError(
-            "mvt: MVT_REQUIRE_COMPILED=1 but the compiled kernels are not built "
-            "(was mvt built without a C++ compiler or pythran?)"
+            f"mvt: {'MVT_BACKEND=' + chosen if chosen else 'MVT_REQUIRE_COMPILED=1'} but the "
+            "compiled kernels are not built (was mvt built without a C++ compiler or pythran?)"
         )
-    return "python"
+    message = _NOT_COMPILED.format(cost=_NUMPY_COST)
+    logging.getLogger("mvt").warning(message)
+    # stacklevel: past this module's import machinery, towards the user's first call
+    warnings.warn(message, UserWarning, stacklevel=2)
+    return "numpy"
 
 
 BACKEND: str = _decide_backend()
 
 
 def _decide_simd() -> str:
-    if BACKEND != "pythran":
+    if BACKEND not in BACKENDS[:3]:
         return "none"
     cap = os.environ.get("MVT_SIMD", "").strip().lower()
     cap = _LEVELS.index(cap) if cap in _LEVELS else len(_LEVELS) - 1

@@ -1,0 +1,48 @@
+"""The NumPy backend of :mod:`mvt._kernels._sepconv`: MATLAB ``conv2(kcol, krow, im, 'same')``
+as one whole-image pass per tap, in the kernel's order of sums (bit-identical results).
+
+Each tap of the column kernel adds its multiple of a shifted copy of the image to all output
+rows at once, then each tap of the row kernel its multiple of the (border-extended) column
+sums. The sums of each output value are made in the same order as the kernel's (taps ``t =
+0, 1, ...``), so the results are the same to the bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["sepconv"]
+
+
+def sepconv(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, step: int,
+            yo0: int, out: np.ndarray) -> None:
+    """``out`` += output rows ``yo0 ..`` of the (decimated) convolution, as
+    ``_sepconv.sepconv``: zeros (``replicate == 0``) or the border (``!= 0``) outside."""
+    h, w = im.shape
+    nc = kcol.shape[0]
+    nr = krow.shape[0]
+    rc = nc // 2
+    rr = nr // 2
+    ho, wo = out.shape
+    if ho == 0:
+        return
+    pl = max(nr - 1 - rr, 0)
+    ys = (yo0 + np.arange(ho)) * step          # the image row of each output row
+    buf = np.zeros((ho, pl + w + rr))
+    col = buf[:, pl:pl + w]
+    for t in range(nc):
+        yy = ys + rc - t
+        if replicate != 0:
+            col += kcol[t] * im[np.clip(yy, 0, h - 1)].astype(np.float64)
+            continue
+        inside = (yy >= 0) & (yy < h)
+        if inside.all():
+            col += kcol[t] * im[yy].astype(np.float64)
+        elif inside.any():
+            col[inside] += kcol[t] * im[yy[inside]].astype(np.float64)
+    if replicate != 0:
+        buf[:, :pl] = buf[:, pl:pl + 1]
+        buf[:, pl + w:] = buf[:, pl + w - 1:pl + w]
+    for t in range(nr):
+        o = pl + rr - t
+        out += krow[t] * buf[:, o:o + step * (wo - 1) + 1:step]
