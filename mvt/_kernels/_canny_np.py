@@ -19,10 +19,11 @@ def _gradients(im: np.ndarray, ks: np.ndarray, kd: np.ndarray, ya: int,
     """``gx, gy`` of image rows ``ya .. yb - 1`` (border replicated), summed as the kernel."""
     h, w = im.shape
     r = ks.shape[0] // 2
-    ys = np.arange(ya, yb)
+    # image rows ya - r .. yb - 1 + r, border replicated, in float64 (exact) once
+    ext = im[np.clip(np.arange(ya - r, yb + r), 0, h - 1)].astype(np.float64)
 
-    def rows(off: int) -> np.ndarray:   # image rows y + off, clipped, as float64
-        return im[np.clip(ys + off, 0, h - 1)].astype(np.float64)
+    def rows(off: int) -> np.ndarray:   # image rows y + off for y = ya .. yb - 1
+        return ext[r + off:r + off + yb - ya]
 
     cs = ks[r] * rows(0)
     cd = np.zeros_like(cs)

@@ -40,13 +40,19 @@ def hough_vote(x: np.ndarray, y: np.ndarray, w: np.ndarray, costh: np.ndarray,
     step = max(1, _BLOCK // npt)
     for k0 in range(0, nth, step):
         k1 = min(k0 + step, nth)
-        t = (y[None, :] * costh[k0:k1, None] + x[None, :] * sinth[k0:k1, None] - dmin) / dinc
+        nk = k1 - k0
+        # (y cos + x sin - dmin) / dinc, in the kernel's order of operations
+        t = np.multiply.outer(costh[k0:k1], y)
+        t += np.multiply.outer(sinth[k0:k1], x)
+        t -= dmin
+        t /= dinc
         # MATLAB round for t >= 0.5 (t + 0.5 truncated); (-0.5, 0.5) is row 0 on its own,
         # since 0.49999999999999994 + 0.5 rounds to 1.0
         r = np.where(t >= 0.5, np.floor(t + 0.5), 0.0)
         keep = (t > -0.5) & (r < nd)
-        r = np.where(keep, r, 0.0)   # no cast of the dropped (perhaps huge) values
-        cells = (np.arange(k1 - k0)[:, None] * nd + r.astype(np.int64))[keep]
-        weights = np.broadcast_to(w, t.shape)[keep]
-        ht[k0:k1] = np.bincount(cells, weights, minlength=(k1 - k0) * nd).reshape(k1 - k0, nd)
+        # the dropped votes go to one extra cell past the end, discarded
+        r = np.where(keep, r + (np.arange(nk) * nd)[:, None], nk * nd)
+        votes = np.bincount(r.astype(np.intp).ravel(), np.broadcast_to(w, t.shape).ravel(),
+                            minlength=nk * nd + 1)
+        ht[k0:k1] = votes[:nk * nd].reshape(nk, nd)
     return ht.T.copy()

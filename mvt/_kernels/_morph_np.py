@@ -133,16 +133,20 @@ def moments_exact(a: np.ndarray, valid: np.ndarray, runs: np.ndarray, ys: np.nda
                   xs: np.ndarray, out: np.ndarray) -> None:
     """Two-pass ``(count, mean, M2, M3, M4)`` of the window at each listed pixel, as
     ``_morph.moments_exact`` (sums in the kernel's order; NaN moments for an empty window)."""
-    offsets = [(i, j0 + c) for i, j0, L in runs.tolist() for c in range(L)]
+    wa = a.shape[1]
+    base = ys * wa + xs
+    af, vf = a.reshape(-1), valid.reshape(-1)
     cnt = np.zeros(ys.shape[0], dtype=np.int64)
     s = np.zeros(ys.shape[0])
     samples = []
-    for i, j in offsets:
-        v = valid[ys + i, xs + j] != 0
-        x = a[ys + i, xs + j]
-        samples.append((v, x))
-        cnt += v
-        s += np.where(v, x, 0.0)
+    for i, j0, L in runs.tolist():
+        for j in range(j0, j0 + L):
+            at = base + (i * wa + j)
+            v = vf[at] != 0
+            x = np.where(v, af[at], 0.0)   # +0.0 where not counted: adds nothing
+            samples.append((v, x))
+            cnt += v
+            s += x
     empty = cnt == 0
     mean = s / np.where(empty, 1, cnt)
     m2 = np.zeros_like(s)

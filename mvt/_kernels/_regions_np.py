@@ -1,8 +1,10 @@
 """The NumPy backend of :mod:`mvt._kernels._regions`: the region adjacency graph is built and
 its repeated pairs dropped by NumPy (``numpy.unique``); the dominator tree of that much smaller
-graph (one entry per pair of touching regions, not per touching run) is then computed by the
-kernel's algorithm on Python lists. The immediate dominators, and so the result, do not depend
-on the order of the neighbours: identical results.
+graph (one entry per pair of touching regions, not per touching run) is then found by one
+depth-first search on Python lists: in an undirected graph a region's dominators are the cut
+vertices between it and the border (Hopcroft-Tarjan low points), a single pass where the
+kernel iterates Cooper, Harvey and Kennedy's algorithm to a fixed point. The immediate
+dominators are unique, so the result is the kernel's.
 """
 
 from __future__ import annotations
@@ -22,49 +24,42 @@ def enclosure(pa: np.ndarray, pb: np.ndarray, n: int) -> np.ndarray:
     src, dst = np.divmod(key, n + 1)
     start = np.searchsorted(src, np.arange(n + 2)).tolist()
     adj = dst.tolist()
-    # depth-first postorder from the border node 0 (iterative)
-    po = [0] * (n + 1)
-    order = []
-    seen = [False] * (n + 1)
-    seen[0] = True
+    # One depth-first search from the border node 0 (Hopcroft-Tarjan low points). In an
+    # undirected graph, an ancestor u of v dominates v when the subtree of u's child c on the
+    # way to v has no edge to above u (low[c] >= disc[u]); so the immediate dominator of v is
+    # its tree parent when that holds for v, else its parent's immediate dominator.
+    disc = [-1] * (n + 1)
+    low = [0] * (n + 1)
+    tree = [-1] * (n + 1)
+    order = [0]
+    disc[0] = 0
     stack = [0]
     pos = [start[0]]
     while stack:
         v = stack[-1]
-        if pos[-1] < start[v + 1]:
-            u = adj[pos[-1]]
-            pos[-1] += 1
-            if not seen[u]:
-                seen[u] = True
+        e = pos[-1]
+        if e < start[v + 1]:
+            pos[-1] = e + 1
+            u = adj[e]
+            if disc[u] < 0:
+                disc[u] = low[u] = len(order)
+                order.append(u)
+                tree[u] = v
                 stack.append(u)
                 pos.append(start[u])
+            elif u != tree[v] and disc[u] < low[v]:
+                low[v] = disc[u]
         else:
-            po[v] = len(order)
-            order.append(v)
             stack.pop()
             pos.pop()
+            p = tree[v]
+            if p >= 0 and low[v] < low[p]:
+                low[p] = low[v]
     idom = [-1] * (n + 1)
     idom[0] = 0
-    changed = True
-    while changed:
-        changed = False
-        for v in reversed(order[:-1]):
-            new = -1
-            for p in adj[start[v]:start[v + 1]]:
-                if idom[p] != -1:
-                    if new == -1:
-                        new = p
-                    else:
-                        x, y = p, new
-                        while x != y:
-                            while po[x] < po[y]:
-                                x = idom[x]
-                            while po[y] < po[x]:
-                                y = idom[y]
-                        new = x
-            if idom[v] != new:
-                idom[v] = new
-                changed = True
+    for v in order[1:]:
+        p = tree[v]
+        idom[v] = 0 if p == 0 else (p if low[v] >= disc[p] else idom[p])
     # preorder intervals of the dominator tree: u lies below v when tin[v] <= tin[u] < tout[v]
     children: list[list[int]] = [[] for _ in range(n + 1)]
     for v in range(1, n + 1):
@@ -88,10 +83,11 @@ def enclosure(pa: np.ndarray, pb: np.ndarray, n: int) -> np.ndarray:
             tout[v] = clock
             stack.pop()
             pos.pop()
-    parent = np.zeros(n + 1, dtype=np.int32)
-    for v in range(1, n + 1):
-        d = idom[v]
-        if d > 0 and all(u == d or tin[v] <= tin[u] < tout[v]
-                         for u in adj[start[v]:start[v + 1]]):
-            parent[v] = d
+    # a region encloses its neighbours when each (but its dominator) lies below it
+    d = np.array(idom, dtype=np.int64)
+    tin_, tout_ = np.array(tin), np.array(tout)
+    ok = (dst == d[src]) | ((tin_[src] <= tin_[dst]) & (tin_[dst] < tout_[src]))
+    bad = np.bincount(src[~ok], minlength=n + 1)
+    parent = np.where((d > 0) & (bad == 0), d, 0).astype(np.int32)
+    parent[0] = 0
     return parent

@@ -27,22 +27,24 @@ def sepconv(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, 
     if ho == 0:
         return
     pl = max(nr - 1 - rr, 0)
-    ys = (yo0 + np.arange(ho)) * step          # the image row of each output row
+    # the image in float64 (exact), extended by the column kernel's reach: the border rows
+    # (replicate), or zeros, which add exactly nothing (a sum that starts at +0.0 is never
+    # -0.0, so adding +-0.0 leaves it unchanged)
+    ext = np.pad(im.astype(np.float64), ((nc, nc), (0, 0)),
+                 mode="edge" if replicate != 0 else "constant")
+    y0 = (yo0 * step) + nc + rc                # the ext row of tap 0 for output row 0
     buf = np.zeros((ho, pl + w + rr))
     col = buf[:, pl:pl + w]
+    tmp = np.empty((ho, w))
     for t in range(nc):
-        yy = ys + rc - t
-        if replicate != 0:
-            col += kcol[t] * im[np.clip(yy, 0, h - 1)].astype(np.float64)
-            continue
-        inside = (yy >= 0) & (yy < h)
-        if inside.all():
-            col += kcol[t] * im[yy].astype(np.float64)
-        elif inside.any():
-            col[inside] += kcol[t] * im[yy[inside]].astype(np.float64)
+        lo = y0 - t
+        np.multiply(kcol[t], ext[lo:lo + step * (ho - 1) + 1:step], out=tmp)
+        col += tmp
     if replicate != 0:
         buf[:, :pl] = buf[:, pl:pl + 1]
         buf[:, pl + w:] = buf[:, pl + w - 1:pl + w]
+    tmp = np.empty((ho, wo))
     for t in range(nr):
         o = pl + rr - t
-        out += krow[t] * buf[:, o:o + step * (wo - 1) + 1:step]
+        np.multiply(krow[t], buf[:, o:o + step * (wo - 1) + 1:step], out=tmp)
+        out += tmp

@@ -1,0 +1,334 @@
+"""The numpy backend (``mvt/_kernels/NAME_np.py``): the same functions as the kernel sources,
+the same results as the kernels (CONVENTIONS 5) on the cases the wrappers' own backend tests
+reach least (error offsets, windows outside the image, long windows, adjacency pairs), the
+choice of backend by ``MVT_BACKEND``, the warning when nothing is compiled, and every notebook
+run on the numpy backend.
+
+Each comparison runs the numpy module and a reference backend on the same small input, with
+fresh outputs, and requires identical results: the python backend (the kernel source itself,
+in the interpreter) always, and the compiled one where it is built.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import inspect
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mvt._kernels import _compiled, load
+
+ROOT = Path(__file__).resolve().parents[1]
+# the kernels meson builds (mvt/_kernels/meson.build's list)
+KERNELS = sorted(re.findall(r"'(\w+)'", re.search(
+    r"^kernels = \[(.*?)\]", (ROOT / "mvt" / "_kernels" / "meson.build").read_text(),
+    re.S | re.M).group(1)))
+REFERENCES = ["python"] + (["pythran"] if _compiled("_pnm") is not None else [])
+
+
+def _exports(name: str) -> dict[str, list[str]]:
+    """The functions ``#pythran export``-ed by the kernel source NAME.py and their arguments."""
+    text = (ROOT / "mvt" / "_kernels" / f"{name}.py").read_text()
+    exported = set(re.findall(r"^#pythran export (\w+)\(", text, re.M))
+    tree = ast.parse(text)
+    return {f.name: [a.arg for a in f.args.args] for f in tree.body
+            if isinstance(f, ast.FunctionDef) and f.name in exported}
+
+
+def test_every_kernel_has_a_numpy_module():
+    assert len(KERNELS) >= 15
+    sources = {p.stem for p in (ROOT / "mvt" / "_kernels").glob("_*.py")
+               if not p.stem.endswith(("_py", "_np")) and p.stem != "__init__"}
+    assert sources == set(KERNELS)
+    for name in KERNELS:
+        assert (ROOT / "mvt" / "_kernels" / f"{name}_np.py").is_file(), name
+
+
+@pytest.mark.parametrize("name", KERNELS)
+def test_numpy_module_mirrors_the_kernel_signatures(name):
+    # a change to a kernel's exported functions or their arguments must be made here too
+    exports = _exports(name)
+    assert exports, name
+    module = load(name, "numpy")
+    assert module.__name__ == f"mvt._kernels.{name}_np"
+    assert sorted(module.__all__) == sorted(exports)
+    for func, args in exports.items():
+        params = list(inspect.signature(getattr(module, func)).parameters)
+        assert params == args, (name, func)
+
+
+def _same(name: str, func: str, ref: str, *args, outs: tuple[int, ...] = ()) -> None:
+    """Call ``func`` of the numpy module and of ``ref`` on copies of ``args`` (the arguments
+    at the positions ``outs`` are outputs, written in place) and require identical results."""
+    results = []
+    for backend in ("numpy", ref):
+        a = [x.copy() if isinstance(x, np.ndarray) else x for x in args]
+        r = getattr(load(name, backend), func)(*a)
+        results.append((r, [a[i] for i in outs]))
+    (r0, o0), (r1, o1) = results
+    for x, y in zip(o0, o1, strict=True):
+        np.testing.assert_array_equal(x, y)
+    r0 = r0 if isinstance(r0, tuple) else (r0,)
+    r1 = r1 if isinstance(r1, tuple) else (r1,)
+    assert len(r0) == len(r1)
+    for x, y in zip(r0, r1, strict=True):
+        if isinstance(y, np.ndarray):
+            assert isinstance(x, np.ndarray) and x.dtype == y.dtype, (x, y)
+        np.testing.assert_array_equal(x, y)
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+@pytest.mark.parametrize("text", [
+    b"1 2 3\n4 5 6\n",
+    b"  12\t0 7 # a comment 99 x\n 8 9 10 11",       # a comment, stray bytes inside it
+    b"1 2 x 3",                                       # a stray byte
+    b"1 2 300 4 5",                                   # a number above maxval
+    b"1 2 0000000000000000000000000000007 8 9 10",    # leading zeros: 7
+    b"1 2 99999999999999999999999 4",                 # far too large
+    b"1 2 3 4 5 6 7 x",                               # the stray byte after the last number
+    b"1 2",                                           # the buffer ends first
+    b"#only a comment",
+    b"1#2\r3 4 5 6 7",
+    b"",
+])
+def test_pnm_parse_matches(ref, text):
+    buf = np.frombuffer(b"P2 # header\n" + text, np.uint8)
+    for count in (0, 1, 3, 6):
+        _same("_pnm", "parse_ascii", ref, buf, np.int64(12), np.int64(count), np.int64(255))
+    _same("_pnm", "parse_ascii", ref, buf, np.int64(len(buf)), np.int64(2), np.int64(255))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+def test_rank_runs_matches_with_and_without_outside_samples(ref):
+    rng = np.random.default_rng(5)
+    runs = np.array([[0, 1, 2], [1, 0, 4], [2, 1, 2], [3, 2, 1]], np.int64)  # total 9
+    for dtype, sentinel in ((np.uint8, 255), (np.uint16, 65535), (np.int32, -1)):
+        a = rng.integers(0, 40, (12, 15)).astype(dtype)
+        for order in (1, 5, 9):
+            _same("_rank", "rank_runs", ref, a, runs, 40, 4, order, 9, sentinel,
+                  np.zeros((9, 12), dtype), outs=(7,))
+        b = a.copy()
+        b[:2] = sentinel                 # edge 'none': outside samples, and empty windows
+        b[:, :3] = sentinel
+        for order in (1, 5, 9):
+            _same("_rank", "rank_runs", ref, b, runs, 40, 4, order, 9, sentinel,
+                  np.zeros((9, 12), dtype), outs=(7,))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+def test_window_sums_and_minima_long_windows(ref):
+    # windows longer than the kernel's SHORT take its block sums and van Herk minima
+    rng = np.random.default_rng(6)
+    a = rng.normal(size=(31, 40)) * 1e3
+    for n in (3, 9, 12, 31):
+        _same("_morph", "sum_rows", ref, a, n, np.zeros((31, 41 - n)), outs=(2,))
+        _same("_morph", "sum_cols", ref, a, n, np.zeros((32 - n, 40)), outs=(2,))
+        for dtype in (np.uint8, np.int64, np.float64):
+            b = (a if dtype == np.float64 else np.abs(a) % 200).astype(dtype)
+            _same("_morph", "min_cols", ref, b, n, np.zeros((32 - n, 40), dtype), outs=(2,))
+    runs = np.array([[0, 2, 0], [1, 0, 1], [2, 0, 1], [3, 1, 2]], np.int64)
+    lengths = np.array([3, 11, 9], np.int64)
+    _same("_morph", "sum_runs", ref, a, runs, lengths, np.zeros((28, 29)), outs=(3,))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+def test_moments_exact_matches(ref):
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(10, 12))
+    valid = (rng.random((10, 12)) > 0.3).astype(np.uint8)
+    valid[:3, :4] = 0                        # an empty window
+    runs = np.array([[0, 0, 3], [1, 1, 2], [2, 0, 3]], np.int64)
+    ys, xs = np.divmod(np.arange(80, dtype=np.int64), 10)
+    _same("_morph", "moments_exact", ref, a, valid, runs, ys, xs, np.zeros((80, 5)), outs=(5,))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+@pytest.mark.parametrize("seed", range(4))
+def test_labelling_runs_pairs_and_enclosure_match(ref, seed):
+    rng = np.random.default_rng(seed)
+    im = (rng.random((13, 17)) < [[0.3], [0.5], [0.6]][seed % 3]).astype(np.uint8)
+    im[4:9, 5:11] = 2
+    im[6, 7] = 0                         # a hole in a region, enclosed
+    flat = im.ravel()
+    _same("_label", "row_runs", ref, flat, 13, 17)
+    start, end, value, rowptr = load("_label", "python").row_runs(flat, 13, 17)
+    for join in ("runs4", "runs8"):
+        _same("_label", join, ref, start, end, value, rowptr, 13, 17)
+        _, n, pa, pb = getattr(load("_label", "python"), join)(start, end, value, rowptr, 13, 17)
+        _same("_regions", "enclosure", ref, pa, pb, int(n))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+def test_moments_match(ref):
+    rng = np.random.default_rng(8)
+    lab = rng.integers(1, 6, (9, 14)).astype(np.int32)
+    lab[lab == 4] = 3                    # label 4 absent
+    _same("_moments", "moments", ref, lab, 5)
+    _same("_moments", "moments_weighted", ref, lab, 5, rng.random((9, 14)))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+def test_hough_vote_and_edge_points_match(ref):
+    rng = np.random.default_rng(9)
+    x, y, w = rng.random(300) * 30, rng.random(300) * 20, rng.random(300)
+    th = np.linspace(-np.pi / 2, np.pi / 2, 17, endpoint=False)
+    for dmin, dinc, nd in ((-30.0, 1.0, 80), (0.0, 0.7, 25), (-3.0, 1.3, 40)):
+        _same("_hough", "hough_vote", ref, x, y, w, np.cos(th), np.sin(th), dmin, dinc, nd)
+    mag = rng.normal(size=(11, 9))
+    for border in (0, 1, 4, 6):
+        _same("_hough", "edge_points", ref, mag, 0.5, border)
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+def test_harris_kernels_match(ref):
+    rng = np.random.default_rng(10)
+    im = rng.random((2, 19, 23))
+    kc, kr = np.array([1.0, 2.0, 1.0]) / 4, np.array([0.5, 0.0, -0.5])
+    g = np.exp(-np.arange(-3.0, 4.0) ** 2 / 2)
+    g /= g.sum()
+    for harris in (True, False):
+        _same("_harris", "harris_separable", ref, im, kc, kr, g, 0.04, harris,
+              *(np.zeros((19, 23)) for _ in range(4)), outs=(6, 7, 8, 9))
+    _same("_harris", "conv_rows", ref, im[0], g)
+    _same("_harris", "conv_cols", ref, im[0], np.arange(1.0, 7.0))
+    _same("_harris", "local_maxima", ref, im[0], 2, 0.3)
+    order = rng.permutation(200)
+    xs, ys = rng.integers(0, 50, 200)[order], rng.integers(0, 40, 200)[order]
+    for distance, nfeat in ((5.0, 30), (0.0, 10), (12.0, 1000)):
+        _same("_harris", "select_separated", ref, xs, ys, distance, nfeat, 40, 50,
+              max(int(np.ceil(distance)), 1))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+def test_match_kernels_match(ref):
+    rng = np.random.default_rng(11)
+    t = rng.random((5, 7))
+    t -= t.mean()
+    region = rng.random((5 + 8, 7 + 6))
+    region[:6, :9] = 0.25                 # windows with no variation
+    _same("_match", "zncc_search", ref, t, float((t * t).sum()), region, np.zeros((9, 7)),
+          outs=(3,))
+
+
+def _run(code: str, **env: str) -> subprocess.CompletedProcess:
+    base = {k: v for k, v in os.environ.items()
+            if k not in ("MVT_BACKEND", "MVT_PURE_PYTHON", "MVT_REQUIRE_COMPILED")}
+    base["PYTHONPATH"] = str(ROOT)
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**base, **env}, cwd=ROOT, timeout=120)
+
+
+# No compiled kernels: every import of mvt._kernels.NAME (but the plain copies) fails, as in
+# a build without a compiler.
+_NO_COMPILER = """
+import importlib.abc, sys
+class _Block(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.startswith("mvt._kernels._") and not name.endswith(("_py", "_np")):
+            raise ImportError(name)
+sys.meta_path.insert(0, _Block())
+"""
+
+_USE = """
+import logging, warnings
+logging.basicConfig(format="LOG %(name)s %(levelname)s %(message)s")
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    import numpy as np
+    import mvt
+    backend = mvt.BACKEND
+    mvt.ismooth(np.ones((9, 9)), 1)
+    mvt.irank(np.ones((9, 9)), 2, np.ones((3, 3)))
+print(backend, mvt.SIMD, mvt._kernels.load("_sepconv").__name__)
+for w in caught:
+    print("WARN", w.category.__name__, w.message)
+"""
+
+
+def test_no_compiler_warns_once_and_uses_numpy():
+    out = _run(_NO_COMPILER + _USE)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0] == "numpy none mvt._kernels._sepconv_np"
+    warned = [s for s in lines if s.startswith("WARN")]
+    assert len(warned) == 1 and warned[0].startswith("WARN UserWarning mvt: the compiled")
+    logged = [s for s in out.stderr.splitlines() if s.startswith("LOG mvt WARNING")]
+    assert len(logged) == 1
+    for text in (warned[0], logged[0]):
+        assert "slower" in text and "pip install mvt-vision" in text
+        assert "C++ compiler" in text and "MVT_BACKEND=numpy" in text
+
+
+@pytest.mark.parametrize(("env", "expected"), [
+    ({"MVT_BACKEND": "numpy"}, "numpy none mvt._kernels._sepconv_np"),
+    ({"MVT_BACKEND": " NumPy "}, "numpy none mvt._kernels._sepconv_np"),
+    ({"MVT_BACKEND": "python"}, "python none mvt._kernels._sepconv_py"),
+    ({"MVT_PURE_PYTHON": "1"}, "python none mvt._kernels._sepconv_py"),
+    ({"MVT_PURE_PYTHON": "1", "MVT_BACKEND": "python"}, "python none mvt._kernels._sepconv_py"),
+])
+def test_a_chosen_backend_is_used_without_a_warning(env, expected):
+    for prefix in ("", _NO_COMPILER):
+        out = _run(prefix + _USE, **env)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.splitlines() == [expected]
+        assert "LOG" not in out.stderr
+
+
+@pytest.mark.parametrize(("env", "message"), [
+    ({"MVT_BACKEND": "fortran"}, "MVT_BACKEND must be one of"),
+    ({"MVT_BACKEND": "numpy", "MVT_PURE_PYTHON": "1"}, "disagree"),
+    ({"MVT_BACKEND": "numpy", "MVT_REQUIRE_COMPILED": "1"}, "MVT_REQUIRE_COMPILED"),
+])
+def test_bad_backend_settings_are_refused(env, message):
+    out = _run("import mvt; mvt.BACKEND", **env)
+    assert out.returncode != 0 and message in out.stderr
+
+
+def test_compiled_backend_asked_for_but_not_built():
+    out = _run(_NO_COMPILER + "import mvt; mvt.BACKEND", MVT_BACKEND="pythran")
+    assert out.returncode != 0
+    assert "MVT_BACKEND=pythran but the compiled kernels are not built" in out.stderr
+
+
+def test_compiled_backend_chosen_where_built():
+    if "pythran" not in REFERENCES:
+        pytest.skip("the compiled kernels are not built here")
+    out = _run("import mvt; print(mvt.BACKEND)", MVT_BACKEND="pythran")
+    assert out.stdout.strip() == "pythran"
+
+
+def test_load_names_the_backend_modules():
+    assert load("_laplace", "numpy").__name__ == "mvt._kernels._laplace_np"
+    assert load("_laplace", "python").__name__ == "mvt._kernels._laplace_py"
+    with pytest.raises(ValueError, match="load: backend must be one of"):
+        load("_laplace", "cuda")
+    assert importlib.import_module("mvt._kernels").BACKENDS[-2:] == ("numpy", "python")
+
+
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebook_runs_on_the_numpy_backend(path, monkeypatch):
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    monkeypatch.setenv("MVT_BACKEND", "numpy")
+    monkeypatch.delenv("MVT_REQUIRE_COMPILED", raising=False)
+    monkeypatch.delenv("MVT_PURE_PYTHON", raising=False)
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(
+        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    nb = nbformat.read(path, as_version=4)
+    # the first cell reports the backend, so that a run on another one cannot pass unseen
+    nb.cells.insert(0, nbformat.v4.new_code_cell(
+        "import mvt\nassert mvt.BACKEND == 'numpy', mvt.BACKEND"))
+    client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                                     resources={"metadata": {"path": str(path.parent)}})
+    client.execute()
