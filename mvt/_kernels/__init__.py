@@ -1,21 +1,37 @@
-"""The hot loops of mvt, as pythran-compatible Python.
+"""The hot loops of mvt, as pythran-compatible Python, and the backends that run them.
 
-Each ``NAME.py`` here is both the source that meson compiles with pythran into the extension
-module ``mvt._kernels.NAME`` and, installed unchanged as ``mvt._kernels.NAME_py``, the plain Python
-fallback. :func:`load` picks one:
+Each ``NAME.py`` here is the source that meson compiles with pythran into the extension module
+``mvt._kernels.NAME``; installed unchanged as ``mvt._kernels.NAME_py`` it is also the
+interpreted form. ``NAME_np.py`` holds the same functions (same names, arguments and
+results, outputs written into the same arguments) in vectorised NumPy/SciPy. :func:`load`
+returns the module of one of three backends:
 
-- ``MVT_PURE_PYTHON=1`` forces the plain Python copies;
-- ``MVT_REQUIRE_COMPILED=1`` makes a missing compiled kernel an :class:`ImportError` (CI sets it);
-- otherwise the compiled kernel is used when it was built, else the plain copy.
+- ``"pythran"``: the compiled kernels, where the build made them (with a C++ compiler);
+- ``"numpy"``: ``NAME_np``, the default where nothing was compiled. Measured at 512x512
+  (``benchmarks/backends.py``): NUMPY_COST;
+- ``"python"``: ``NAME_py``, the kernel source in the interpreter, 100-3000x slower than
+  compiled (a 5x5 median of 512x512 takes a minute); for testing the kernel source.
 
-``BACKEND`` is ``"pythran"`` when the compiled kernels are in use and ``"python"`` otherwise. It is
-decided once, from the probe kernel ``_pnm``, so that every kernel of a session uses one backend.
+All give the same results (CONVENTIONS 5; ``tests/test_backends_numpy.py`` and the backend
+tests of each chapter compare them). The backend is chosen once, at the first use of a kernel:
+
+- ``MVT_BACKEND=pythran|numpy|python`` chooses one (``pythran`` without a build is an
+  :class:`ImportError`); ``MVT_PURE_PYTHON=1`` means ``python``;
+- ``MVT_REQUIRE_COMPILED=1`` makes a missing compiled kernel an :class:`ImportError` (CI sets
+  it);
+- otherwise the compiled kernels are used when they were built (probed with ``_pnm``), else
+  ``numpy``, with one ``UserWarning`` and one warning on ``logging.getLogger("mvt")`` that
+  say how much slower that is and how to fix it (the wheel, ``pip install mvt-vision``, or a
+  C++ compiler and a rebuild). A backend chosen explicitly is not warned about.
+
+``BACKEND`` is the backend in use; ``load(name, backend)`` gives any other one by name.
 
 Some kernels are also built for AVX2 (``NAME_avx2``) and some of those for AVX-512
 (``NAME_avx512``, F/CD/DQ/BW/VL; see ``meson.build``). ``SIMD`` is the widest of ``"avx512"``,
 ``"avx2"`` and ``"baseline"`` that the processor runs (the ``_cpu`` probe) and that
-``MVT_SIMD`` allows (``MVT_SIMD=avx2`` or ``baseline`` caps it); ``"none"`` with the plain Python
-kernels. Every build gives the same numbers (no fused multiply-adds), only faster.
+``MVT_SIMD`` allows (``MVT_SIMD=avx2`` or ``baseline`` caps it); ``"none"`` with the numpy and
+python backends. Every build gives the same numbers (no
+fused multiply-adds), only faster.
 
 Kernels do not check bounds when compiled: a kernel is only ever called by a wrapper that has
 validated and normalised its arguments (dtype, contiguity, shape, index ranges).

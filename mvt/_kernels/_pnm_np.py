@@ -36,19 +36,23 @@ def parse_ascii(buf: np.ndarray, start: int, count: int,
     b = buf[start:]
     if count <= 0 or b.size == 0:
         return values, 0, start, -1
-    idx = np.arange(b.size)
-    newline = (b == 10) | (b == 13)
-    last_hash = np.maximum.accumulate(np.where(b == 35, idx, -1))
-    last_nl = np.maximum.accumulate(np.where(newline, idx, -1))
-    comment = last_hash > last_nl
-    digit = (b >= 48) & (b <= 57) & ~comment
+    hashes = b == 35
+    if hashes.any():   # a comment runs from '#' to the end of the line
+        idx = np.arange(b.size)
+        last_hash = np.maximum.accumulate(np.where(hashes, idx, -1))
+        last_nl = np.maximum.accumulate(np.where((b == 10) | (b == 13), idx, -1))
+        comment = last_hash > last_nl
+        digit = (b >= 48) & (b <= 57) & ~comment
+    else:
+        comment = hashes
+        digit = (b >= 48) & (b <= 57)
     space = (b == 32) | ((b >= 9) & (b <= 13))
     bad = ~(digit | space | comment)
     edge = np.diff(digit.astype(np.int8), prepend=0, append=0)
     t0 = np.flatnonzero(edge == 1)            # the numbers: bytes t0 .. t1 - 1
     t1 = np.flatnonzero(edge == -1)
     # each number's value; a digit 19 or more places from the end makes it too large
-    place = np.repeat(t1, t1 - t0) - 1 - idx[digit]
+    place = np.repeat(t1, t1 - t0) - 1 - np.flatnonzero(digit)
     dv = (b[digit] - 48).astype(np.int64)
     offs = np.concatenate([[0], np.cumsum(t1 - t0)[:-1]]).astype(np.intp)
     if t0.size:

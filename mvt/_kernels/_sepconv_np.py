@@ -27,12 +27,15 @@ def sepconv(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, 
     if ho == 0:
         return
     pl = max(nr - 1 - rr, 0)
-    # the image in float64 (exact), extended by the column kernel's reach: the border rows
-    # (replicate), or zeros, which add exactly nothing (a sum that starts at +0.0 is never
-    # -0.0, so adding +-0.0 leaves it unchanged)
-    ext = np.pad(im.astype(np.float64), ((nc, nc), (0, 0)),
-                 mode="edge" if replicate != 0 else "constant")
-    y0 = (yo0 * step) + nc + rc                # the ext row of tap 0 for output row 0
+    # the image rows this band reads, in float64 (exact): the border rows where they are
+    # outside the image (replicate), or zeros, which add exactly nothing (a sum that starts at
+    # +0.0 is never -0.0, so adding +-0.0 leaves it unchanged)
+    first = yo0 * step + rc - (nc - 1)
+    src = np.arange(first, (yo0 + ho - 1) * step + rc + 1)
+    ext = im[np.clip(src, 0, h - 1)].astype(np.float64)
+    if replicate == 0:
+        ext[(src < 0) | (src >= h)] = 0.0
+    y0 = yo0 * step + rc - first               # the ext row of tap 0 for output row 0
     buf = np.zeros((ho, pl + w + rr))
     col = buf[:, pl:pl + w]
     tmp = np.empty((ho, w))
