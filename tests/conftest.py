@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 
 import matplotlib
 import pytest
@@ -31,7 +32,11 @@ def pytest_configure(config):
 
 
 def _backends() -> list[str]:
-    from mvt._kernels import SIMD, _compiled
+    with warnings.catch_warnings():
+        # nothing compiled (and no MVT_BACKEND): the session runs on numpy, as the warning says
+        # (tests/test_backends_numpy.py tests the warning itself)
+        warnings.simplefilter("ignore", UserWarning)
+        from mvt._kernels import SIMD, _compiled
 
     names = ["numpy", "python"]
     if _compiled("_pnm") is not None or os.environ.get("MVT_REQUIRE_COMPILED") == "1":

@@ -11,8 +11,8 @@ import numpy as np
 
 __all__ = ["edge_points", "hough_vote"]
 
-# votes computed at once (a block of angles times all points): ~32 MiB of float64 temporaries
-_BLOCK = 1 << 22
+# votes computed at once (a block of angles times all points): 16 MiB per float64 temporary
+_BLOCK = 1 << 21
 
 
 def edge_points(mag: np.ndarray, thresh: float,

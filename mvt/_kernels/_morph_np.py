@@ -5,7 +5,8 @@ image at once.
 per step of the kernel's plan (each step the minimum of three shifted copies of an earlier
 reduction) and takes the minimum of the reductions each run needs, shifted by the run's
 offset: a handful of whole-image passes. Minima select values, so the results are the
-kernel's, and NaN is counted as the kernel counts it (the wrappers refuse it). The sums are
+kernel's (a tie between -0.0 and 0.0 may keep the other zero: equal values), and NaN is
+counted as the kernel counts it (the wrappers refuse an image with NaN). The sums are
 made in the kernel's order (the same blocks of van Herk/Gil-Werman running sums, each by
 ``numpy.add.accumulate``, which adds in order): bit-identical.
 """
