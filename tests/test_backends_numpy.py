@@ -332,3 +332,34 @@ def test_notebook_runs_on_the_numpy_backend(path, monkeypatch):
     client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
                                      resources={"metadata": {"path": str(path.parent)}})
     client.execute()
+
+
+@pytest.mark.parametrize("name", ["_sepconv", "_canny"])
+def test_inner_bands_do_not_change_the_result(name, monkeypatch):
+    # the numpy forms work through the image in cache-sized bands of rows: any band height
+    # gives the same numbers (the python reference is too slow for images that wide)
+    module = load(name, "numpy")
+    rng = np.random.default_rng(12)
+    im = (rng.random((45, 700)) * 255).astype(np.uint8)
+    g = np.exp(-np.arange(-3.0, 4.0) ** 2 / 4)
+    d = np.array([0.5, 0.25, 0.0, -0.25, -0.5])
+    results = []
+    for band_bytes in (1, 1 << 14, 1 << 40):
+        monkeypatch.setattr(module, "_BAND_BYTES", band_bytes)
+        out = np.zeros(im.shape)
+        if name == "_sepconv":
+            module.sepconv(im, g, g[:5], 1, 1, 0, out)
+            results.append((out, None))
+        else:
+            s = np.array([0.1, 0.2, 0.4, 0.2, 0.1])
+            results.append((out, module.edges(im, s, d, 0, im.shape[0], out)))
+    for out, best in results[1:]:
+        np.testing.assert_array_equal(out, results[0][0])
+        assert best == results[0][1]
+    if "pythran" in REFERENCES:
+        out = np.zeros(im.shape)
+        if name == "_sepconv":
+            load(name, "pythran").sepconv(im, g, g[:5], 1, 1, 0, out)
+        else:
+            load(name, "pythran").edges(im, np.array([0.1, 0.2, 0.4, 0.2, 0.1]), d, 0, 45, out)
+        np.testing.assert_array_equal(out, results[0][0])

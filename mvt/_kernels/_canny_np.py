@@ -42,11 +42,24 @@ def _gradients(im: np.ndarray, ks: np.ndarray, kd: np.ndarray, ya: int,
     return gx, gy
 
 
+# rows suppressed per pass: bands of ~128 KiB per float64 intermediate stay in the cache
+_BAND_BYTES = 1 << 17
+
+
 def edges(im: np.ndarray, ks: np.ndarray, kd: np.ndarray, y0: int, y1: int,
           out: np.ndarray) -> float:
     """out[y0:y1] = the gradient magnitude where it is a maximum along the gradient
     direction, 0 elsewhere (the outermost rows and columns stay 0); returns the largest value
     of ``out[y0:y1]``, as ``_canny.edges``."""
+    rows = max(8, _BAND_BYTES // (8 * im.shape[1]))
+    best = 0.0
+    for b0 in range(y0, y1, rows):
+        best = max(best, _band(im, ks, kd, b0, min(b0 + rows, y1), out))
+    return best
+
+
+def _band(im: np.ndarray, ks: np.ndarray, kd: np.ndarray, y0: int, y1: int,
+          out: np.ndarray) -> float:
     h, w = im.shape
     c0, c1 = max(y0, 1), min(y1, h - 1)       # the rows suppressed
     if c0 >= c1 or w < 3:

@@ -14,10 +14,22 @@ import numpy as np
 __all__ = ["sepconv"]
 
 
+# output rows per pass: bands of ~256 KiB of float64 intermediates stay in the cache (a
+# 512x512 ismooth 2x faster than in one band); every row is computed alike in any band
+_BAND_BYTES = 1 << 18
+
+
 def sepconv(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, step: int,
             yo0: int, out: np.ndarray) -> None:
     """``out`` += output rows ``yo0 ..`` of the (decimated) convolution, as
     ``_sepconv.sepconv``: zeros (``replicate == 0``) or the border (``!= 0``) outside."""
+    rows = max(8, _BAND_BYTES // (8 * (im.shape[1] + krow.shape[0])))
+    for b0 in range(0, out.shape[0], rows):
+        _band(im, kcol, krow, replicate, step, yo0 + b0, out[b0:b0 + rows])
+
+
+def _band(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, step: int,
+          yo0: int, out: np.ndarray) -> None:
     h, w = im.shape
     nc = kcol.shape[0]
     nr = krow.shape[0]
