@@ -6,9 +6,10 @@ Usage::
 
     python benchmarks/backends.py [--size 512] [--backends pythran numpy] [--repeat 5]
 
-Prints a table (median of ``--repeat`` runs, after one warm-up call; default threads). It is a
-measurement, not a test: nothing is asserted. The ``python`` backend (the kernels' loops in the
-interpreter) is 100-3000x slower and takes minutes here; ask for it explicitly.
+Prints a table (median of ``--repeat`` runs, after one warm-up call; default threads; ``n/a``
+where a partial build lacks the kernel). It is a measurement, not a test: nothing is asserted.
+The ``python`` backend (the kernels' loops in the interpreter) is 100-3000x slower and takes
+minutes here; ask for it explicitly.
 """
 
 from __future__ import annotations
@@ -84,9 +85,13 @@ def _cases(size: int) -> dict:
 
 
 def _measure(size: int, repeat: int) -> dict[str, float]:
-    times = {}
+    times: dict[str, float | None] = {}
     for name, f in _cases(size).items():
-        f()
+        try:
+            f()
+        except ImportError:   # a partial build: this kernel was not compiled
+            times[name] = None
+            continue
         runs = []
         for _ in range(repeat):
             t0 = time.perf_counter()
@@ -120,10 +125,14 @@ def main(argv: list[str] | None = None) -> None:
         f"{b + ' ms':>14s}" for b in args.backends) + "".join(
         f"{b + '/' + base:>16s}" for b in args.backends[1:])
     print(head)
+    def ms(t: float | None) -> str:
+        return f"{'n/a':>14s}" if t is None else f"{1e3 * t:14.2f}"
+
     for name in results[base]:
-        row = f"{name:28s}" + "".join(f"{1e3 * results[b][name]:14.2f}" for b in args.backends)
-        row += "".join(f"{results[b][name] / results[base][name]:16.2f}"
-                       for b in args.backends[1:])
+        row = f"{name:28s}" + "".join(ms(results[b][name]) for b in args.backends)
+        t0 = results[base][name]
+        row += "".join(f"{'n/a':>16s}" if t0 is None or results[b][name] is None
+                       else f"{results[b][name] / t0:16.2f}" for b in args.backends[1:])
         print(row)
 
 
