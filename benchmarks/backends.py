@@ -4,12 +4,13 @@ the notebooks call, on a 512x512 image, with ``MVT_BACKEND=pythran`` and ``MVT_B
 
 Usage::
 
-    python benchmarks/backends.py [--size 512] [--backends pythran numpy] [--repeat 5]
+    python benchmarks/backends.py [--size 512] [--backends pythran numpy] [--repeat 7]
 
-Prints a table (median of ``--repeat`` runs, after one warm-up call; default threads; ``n/a``
-where a partial build lacks the kernel). It is a measurement, not a test: nothing is asserted.
-The ``python`` backend (the kernels' loops in the interpreter) is 100-3000x slower and takes
-minutes here; ask for it explicitly.
+Prints a table: the fastest of ``--repeat`` runs after one warm-up call, as the CPU time of
+one thread (``MVT_NUM_THREADS=1``; ``--wall``: wall-clock time with the default threads), and
+``n/a`` where a partial build lacks the kernel. It is a measurement, not a test: nothing is
+asserted. The ``python`` backend (the kernels' loops in the interpreter) is 100-3000x slower
+and takes minutes here; ask for it explicitly.
 """
 
 from __future__ import annotations
@@ -84,7 +85,10 @@ def _cases(size: int) -> dict:
     }
 
 
-def _measure(size: int, repeat: int) -> dict[str, float]:
+def _measure(size: int, repeat: int, cpu: bool) -> dict[str, float | None]:
+    # CPU time of the process (one thread each): on a shared machine, wall time also counts
+    # the time other processes had the core, more of it the longer a call runs
+    clock = time.process_time if cpu else time.perf_counter
     times: dict[str, float | None] = {}
     for name, f in _cases(size).items():
         try:
@@ -94,30 +98,36 @@ def _measure(size: int, repeat: int) -> dict[str, float]:
             continue
         runs = []
         for _ in range(repeat):
-            t0 = time.perf_counter()
+            t0 = clock()
             f()
-            runs.append(time.perf_counter() - t0)
-        times[name] = sorted(runs)[len(runs) // 2]
+            runs.append(clock() - t0)
+        times[name] = min(runs)   # the least disturbed run: the machine may be shared
     return times
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", type=int, default=512)
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--backends", nargs="+", default=["pythran", "numpy"])
+    ap.add_argument("--wall", action="store_true",
+                    help="wall-clock time with the default threads, instead of the CPU time "
+                         "of one thread")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:
-        json.dump(_measure(args.size, args.repeat), sys.stdout)
+        json.dump(_measure(args.size, args.repeat, not args.wall), sys.stdout)
         return
     results = {}
     for b in args.backends:
         env = dict(os.environ, MVT_BACKEND=b, PYTHONPATH=str(ROOT))
+        if not args.wall:
+            env["MVT_NUM_THREADS"] = "1"
         env.pop("MVT_PURE_PYTHON", None)
         env.pop("MVT_REQUIRE_COMPILED", None)
         out = subprocess.run([sys.executable, __file__, "--child", "--size", str(args.size),
-                              "--repeat", str(args.repeat)], env=env, check=True,
+                              "--repeat", str(args.repeat)] + (["--wall"] if args.wall else []),
+                             env=env, check=True,
                              capture_output=True, text=True).stdout
         results[b] = json.loads(out)
     base = args.backends[0]

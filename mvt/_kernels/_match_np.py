@@ -1,6 +1,7 @@
-"""The NumPy backend of :mod:`mvt._kernels._match`: the correlations as one whole-region
-multiply-add per template sample and the window sums as running sums (``numpy.cumsum``,
-which adds in order), in the kernel's order of sums: bit-identical results.
+"""The NumPy backend of :mod:`mvt._kernels._match`: the correlations as the running sum, over
+the template samples, of each sample's multiple of the shifted region, and the window sums as
+running sums (``numpy.cumsum``, which adds in order), in the kernel's order of sums:
+bit-identical results.
 """
 
 from __future__ import annotations
@@ -8,6 +9,9 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["zncc_normalise", "zncc_search"]
+
+# template samples times offsets held at once by zncc_search (float64: 16 MiB, twice)
+_TERMS = 1 << 21
 
 
 def zncc_search(t: np.ndarray, tss: float, region: np.ndarray, out: np.ndarray) -> None:
@@ -18,12 +22,18 @@ def zncc_search(t: np.ndarray, tss: float, region: np.ndarray, out: np.ndarray) 
     rw = region.shape[1]
     flat = region.reshape(-1)
     n = (ny - 1) * rw + nx
+    # every template sample's multiple of the region shifted by its offset, then their running
+    # sum down the samples (numpy.add.accumulate adds in order: the kernel's order)
     acc = np.zeros(ny * rw)
-    head = acc[:n]
-    for u in range(th):
-        for v in range(tw):
-            o = u * rw + v
-            head += t[u, v] * flat[o:o + n]
+    if th * tw * n <= _TERMS:
+        o = (np.arange(th)[:, None] * rw + np.arange(tw)[None, :]).reshape(-1)
+        terms = t.reshape(-1, 1) * flat[o[:, None] + np.arange(n)[None, :]]
+        acc[:n] = np.add.accumulate(terms, axis=0)[-1]
+    else:   # too many to hold at once: one sample at a time, in the same order
+        head = acc[:n]
+        for u in range(th):
+            for v in range(tw):
+                head += t[u, v] * flat[u * rw + v:u * rw + v + n]
     zncc_normalise(acc.reshape(ny, rw), 0, tss, region, th, tw, out)
 
 

@@ -48,21 +48,32 @@ def parse_ascii(buf: np.ndarray, start: int, count: int,
         digit = (b >= 48) & (b <= 57)
     space = (b == 32) | ((b >= 9) & (b <= 13))
     bad = ~(digit | space | comment)
-    edge = np.diff(digit.astype(np.int8), prepend=0, append=0)
-    t0 = np.flatnonzero(edge == 1)            # the numbers: bytes t0 .. t1 - 1
-    t1 = np.flatnonzero(edge == -1)
-    # each number's value; a digit 19 or more places from the end makes it too large
-    place = np.repeat(t1, t1 - t0) - 1 - np.flatnonzero(digit)
-    dv = (b[digit] - 48).astype(np.int64)
-    offs = np.concatenate([[0], np.cumsum(t1 - t0)[:-1]]).astype(np.intp)
-    if t0.size:
+    t0 = np.flatnonzero(digit[1:] & ~digit[:-1]) + 1   # the numbers: bytes t0 .. t1 - 1
+    t1 = np.flatnonzero(digit[:-1] & ~digit[1:]) + 1
+    if digit[0]:
+        t0 = np.concatenate([[0], t0])
+    if digit[-1]:
+        t1 = np.append(t1, b.size)
+    length = t1 - t0
+    longest = int(length.max()) if t0.size else 0
+    if longest <= 24:
+        # digit by digit over all numbers at once, each value capped just above maxval (as
+        # the kernel stops reading there): no overflow however many digits
+        val = np.zeros(t0.size, dtype=np.int64)
+        for q in range(longest):
+            more = q < length
+            d = b[np.minimum(t0 + q, b.size - 1)].astype(np.int64) - 48
+            val = np.where(more, np.minimum(val * 10 + d, maxval + 1), val)
+        over = val > maxval
+    else:
+        # each number's value; a digit 19 or more places from the end makes it too large
+        place = np.repeat(t1, length) - 1 - np.flatnonzero(digit)
+        dv = (b[digit] - 48).astype(np.int64)
+        offs = np.concatenate([[0], np.cumsum(length)[:-1]]).astype(np.intp)
         contrib = np.where(place < 19, dv * _POW10[np.minimum(place, 18)], 0)
         val = np.add.reduceat(contrib, offs)
         far = np.logical_or.reduceat((place >= 19) & (dv > 0), offs)
         over = far | (val > maxval)
-    else:
-        val = np.zeros(0, dtype=np.int64)
-        over = np.zeros(0, dtype=bool)
     # the first problem, and how many numbers come before it
     first_bad = int(np.argmax(bad)) if bad.any() else b.size
     first_over = int(np.argmax(over)) if over.any() else t0.size

@@ -1,5 +1,8 @@
-"""The NumPy backend of :mod:`mvt._kernels._sobel`: the kernel source is already whole-array
-expressions, so these are the same expressions (bit-identical results)."""
+"""The NumPy backend of :mod:`mvt._kernels._sobel`: the [1, 2, 1] smoothing of the padded image
+down the columns (for ``ih``) and along the rows (for ``iv``) is made once, and each gradient
+is a difference of two shifted copies of it: the kernel's expressions, term for term (``a +
+2 b`` is ``2 b + a`` exactly), with a third of the passes. Bit-identical results.
+"""
 
 from __future__ import annotations
 
@@ -8,18 +11,30 @@ import numpy as np
 __all__ = ["sobel_mag", "sobel_xy"]
 
 
+def _smoothed(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(p[y-1] + 2 p[y]) + p[y+1]`` down the columns and the same along the rows."""
+    s = np.multiply(2.0, p[1:-1])
+    s += p[:-2]
+    s += p[2:]
+    t = np.multiply(2.0, p[:, 1:-1])
+    t += p[:, :-2]
+    t += p[:, 2:]
+    return s, t
+
+
 def sobel_xy(p: np.ndarray, ih: np.ndarray, iv: np.ndarray) -> None:
     """``ih``, ``iv``: the Sobel gradients of the zero-padded ``p``, as ``_sobel.sobel_xy``."""
-    ih[:] = ((p[:-2, 2:] + 2.0 * p[1:-1, 2:] + p[2:, 2:])
-             - (p[:-2, :-2] + 2.0 * p[1:-1, :-2] + p[2:, :-2]))
-    iv[:] = ((p[2:, :-2] + 2.0 * p[2:, 1:-1] + p[2:, 2:])
-             - (p[:-2, :-2] + 2.0 * p[:-2, 1:-1] + p[:-2, 2:]))
+    s, t = _smoothed(p)
+    np.subtract(s[:, 2:], s[:, :-2], out=ih)
+    np.subtract(t[2:], t[:-2], out=iv)
 
 
 def sobel_mag(p: np.ndarray, out: np.ndarray) -> None:
     """out = ``sqrt(ih**2 + iv**2)``, as ``_sobel.sobel_mag``."""
-    ih = ((p[:-2, 2:] + 2.0 * p[1:-1, 2:] + p[2:, 2:])
-          - (p[:-2, :-2] + 2.0 * p[1:-1, :-2] + p[2:, :-2]))
-    iv = ((p[2:, :-2] + 2.0 * p[2:, 1:-1] + p[2:, 2:])
-          - (p[:-2, :-2] + 2.0 * p[:-2, 1:-1] + p[:-2, 2:]))
-    np.sqrt(ih ** 2 + iv ** 2, out=out)
+    s, t = _smoothed(p)
+    ih = np.subtract(s[:, 2:], s[:, :-2])
+    iv = np.subtract(t[2:], t[:-2])
+    np.multiply(ih, ih, out=ih)
+    np.multiply(iv, iv, out=iv)
+    ih += iv
+    np.sqrt(ih, out=out)
