@@ -334,6 +334,23 @@ def test_notebook_runs_on_the_numpy_backend(path, monkeypatch):
     client.execute()
 
 
+def test_sobel_bands_do_not_change_the_result(monkeypatch):
+    module = load("_sobel", "numpy")
+    p = np.pad(np.random.default_rng(13).random((37, 300)) * 255, 1)
+    results = []
+    for band_bytes in (1, 1 << 14, 1 << 40):
+        monkeypatch.setattr(module, "_BAND_BYTES", band_bytes)
+        ih, iv, mag = (np.full((37, 300), np.nan) for _ in range(3))
+        module.sobel_xy(p, ih, iv)
+        module.sobel_mag(p, mag)
+        results.append((ih, iv, mag))
+    for got in results[1:]:
+        for a, b in zip(got, results[0], strict=True):
+            np.testing.assert_array_equal(a, b)
+    np.testing.assert_allclose(results[0][2], np.hypot(results[0][0], results[0][1]),
+                               rtol=1e-15)
+
+
 @pytest.mark.parametrize("name", ["_sepconv", "_canny"])
 def test_inner_bands_do_not_change_the_result(name, monkeypatch):
     # the numpy forms work through the image in cache-sized bands of rows: any band height

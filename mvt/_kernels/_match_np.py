@@ -1,4 +1,4 @@
-"""The NumPy backend of :mod:`mvt._kernels._match`: the correlations as the running sum, over
+"""The NumPy backend of :mod:`mvt._kernels._match`: the correlations as the sum, in order over
 the template samples, of each sample's multiple of the shifted region, and the window sums as
 running sums (``numpy.cumsum``, which adds in order), in the kernel's order of sums:
 bit-identical results.
@@ -22,13 +22,16 @@ def zncc_search(t: np.ndarray, tss: float, region: np.ndarray, out: np.ndarray) 
     rw = region.shape[1]
     flat = region.reshape(-1)
     n = (ny - 1) * rw + nx
-    # every template sample's multiple of the region shifted by its offset, then their running
-    # sum down the samples (numpy.add.accumulate adds in order: the kernel's order)
+    # every template sample's multiple of the region shifted by its offset, then their sum
+    # down the samples in order
     acc = np.zeros(ny * rw)
     if th * tw * n <= _TERMS:
         o = (np.arange(th)[:, None] * rw + np.arange(tw)[None, :]).reshape(-1)
         terms = t.reshape(-1, 1) * flat[o[:, None] + np.arange(n)[None, :]]
-        acc[:n] = np.add.accumulate(terms, axis=0)[-1]
+        # a reduction over the rows of a C-contiguous array adds row after row (NumPy sums
+        # pairwise only along the contiguous axis): the order of the kernel, and the tests
+        # compare them bit for bit
+        np.add.reduce(terms, axis=0, out=acc[:n])
     else:   # too many to hold at once: one sample at a time, in the same order
         head = acc[:n]
         for u in range(th):
