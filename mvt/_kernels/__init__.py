@@ -8,7 +8,8 @@ returns the module of one of three backends:
 
 - ``"pythran"``: the compiled kernels, where the build made them (with a C++ compiler);
 - ``"numpy"``: ``NAME_np``, the default where nothing was compiled. Measured at 512x512
-  (``benchmarks/backends.py``): NUMPY_COST;
+  (``benchmarks/backends.py``, one thread each), each function the notebooks call takes
+  1.0-9.5x its compiled time, 4x typically;
 - ``"python"``: ``NAME_py``, the kernel source in the interpreter, 100-3000x slower than
   compiled (a 5x5 median of 512x512 takes a minute); for testing the kernel source.
 
@@ -154,12 +155,12 @@ def load(name: str, backend: str | None = None) -> ModuleType:
 
 # What the plain backends cost, measured at 512x512 against the compiled kernels
 # (benchmarks/bench_backends.py): the warning says it.
-_NUMPY_COST = "1.0-4.5x (up to 10x) slower than the compiled kernels"
+_NUMPY_COST = "about 4x (1-10x) slower than the compiled kernels"
 
 _NOT_COMPILED = (
     "mvt: the compiled kernels are not built, so mvt runs its NumPy kernels, {cost} "
-    "on a 512x512 image (a few functions more). To fix it, install the wheel "
-    "(`pip install mvt-vision`), or install a C++ compiler and rebuild mvt from source "
+    "(measured on 512x512 images). To fix it, install the wheel (`pip install mvt-vision`), "
+    "or install a C++ compiler (g++ or clang++) and rebuild mvt from source "
     "(`pip install --force-reinstall --no-binary mvt-vision mvt-vision`, or `pip install .` "
     "in a clone). Set MVT_BACKEND=numpy to choose this backend and silence this warning."
 )
