@@ -1,21 +1,38 @@
-"""The hot loops of mvt, as pythran-compatible Python.
+"""The hot loops of mvt, as pythran-compatible Python, and the backends that run them.
 
-Each ``NAME.py`` here is both the source that meson compiles with pythran into the extension
-module ``mvt._kernels.NAME`` and, installed unchanged as ``mvt._kernels.NAME_py``, the plain Python
-fallback. :func:`load` picks one:
+Each ``NAME.py`` here is the source that meson compiles with pythran into the extension module
+``mvt._kernels.NAME``; installed unchanged as ``mvt._kernels.NAME_py`` it is also the
+interpreted form. ``NAME_np.py`` holds the same functions (same names, arguments and
+results, outputs written into the same arguments) in vectorised NumPy/SciPy. :func:`load`
+returns the module of one of three backends:
 
-- ``MVT_PURE_PYTHON=1`` forces the plain Python copies;
-- ``MVT_REQUIRE_COMPILED=1`` makes a missing compiled kernel an :class:`ImportError` (CI sets it);
-- otherwise the compiled kernel is used when it was built, else the plain copy.
+- ``"pythran"``: the compiled kernels, where the build made them (with a C++ compiler);
+- ``"numpy"``: ``NAME_np``, the default where nothing was compiled. Measured at 512x512
+  (``benchmarks/backends.py``, one thread each), each function the notebooks call takes
+  1.0-9.5x its compiled time, 4x typically;
+- ``"python"``: ``NAME_py``, the kernel source in the interpreter, 100-3000x slower than
+  compiled (a 5x5 median of 512x512 takes a minute); for testing the kernel source.
 
-``BACKEND`` is ``"pythran"`` when the compiled kernels are in use and ``"python"`` otherwise. It is
-decided once, from the probe kernel ``_pnm``, so that every kernel of a session uses one backend.
+All give the same results (CONVENTIONS 5; ``tests/test_backends_numpy.py`` and the backend
+tests of each chapter compare them). The backend is chosen once, at the first use of a kernel:
+
+- ``MVT_BACKEND=pythran|numpy|python`` chooses one (``pythran`` without a build is an
+  :class:`ImportError`); ``MVT_PURE_PYTHON=1`` means ``python``;
+- ``MVT_REQUIRE_COMPILED=1`` makes a missing compiled kernel an :class:`ImportError` (CI sets
+  it);
+- otherwise the compiled kernels are used when they were built (probed with ``_pnm``), else
+  ``numpy``, with one ``UserWarning`` and one warning on ``logging.getLogger("mvt")`` that
+  say how much slower that is and how to fix it (the wheel, ``pip install mvt-vision``, or a
+  C++ compiler and a rebuild). A backend chosen explicitly is not warned about.
+
+``BACKEND`` is the backend in use; ``load(name, backend)`` gives any other one by name.
 
 Some kernels are also built for AVX2 (``NAME_avx2``) and some of those for AVX-512
 (``NAME_avx512``, F/CD/DQ/BW/VL; see ``meson.build``). ``SIMD`` is the widest of ``"avx512"``,
 ``"avx2"`` and ``"baseline"`` that the processor runs (the ``_cpu`` probe) and that
-``MVT_SIMD`` allows (``MVT_SIMD=avx2`` or ``baseline`` caps it); ``"none"`` with the plain Python
-kernels. Every build gives the same numbers (no fused multiply-adds), only faster.
+``MVT_SIMD`` allows (``MVT_SIMD=avx2`` or ``baseline`` caps it); ``"none"`` with the numpy and
+python backends. Every build gives the same numbers (no
+fused multiply-adds), only faster.
 
 Kernels do not check bounds when compiled: a kernel is only ever called by a wrapper that has
 validated and normalised its arguments (dtype, contiguity, shape, index ranges).
@@ -32,9 +49,11 @@ from __future__ import annotations
 import functools
 import importlib
 import importlib.machinery
+import logging
 import operator
 import os
 import threading
+import warnings
 from collections.abc import Callable
 from types import ModuleType
 
@@ -42,7 +61,9 @@ __all__ = ["BACKEND", "BACKENDS", "SIMD", "get_num_threads", "load", "run_bands"
            "set_num_threads"]
 
 # the names load() takes
-BACKENDS = ("pythran", "pythran-avx2", "pythran-baseline", "python")
+BACKENDS = ("pythran", "pythran-avx2", "pythran-baseline", "numpy", "python")
+# the names MVT_BACKEND takes
+_CHOOSABLE = ("pythran", "numpy", "python")
 # SIMD levels, narrowest first, and the suffix of their builds
 _LEVELS = ("baseline", "avx2", "avx512")
 
@@ -70,6 +91,10 @@ def _plain(name: str) -> ModuleType:
     return importlib.import_module(f"{__name__}.{name}_py")
 
 
+def _numpy(name: str) -> ModuleType:
+    return importlib.import_module(f"{__name__}.{name}_np")
+
+
 def load(name: str, backend: str | None = None) -> ModuleType:
     """Return the kernel module ``name`` for ``backend`` (default: :data:`BACKEND`).
 
@@ -77,20 +102,37 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     ----------
     name : str
         Kernel module name, e.g. ``"_pnm"``.
-    backend : {"pythran", "pythran-avx2", "pythran-baseline", "python"}, optional
+    backend : {"pythran", "pythran-avx2", "pythran-baseline", "numpy", "python"}, optional
         Ask for one backend explicitly (the tests compare them). ``"pythran"`` is the fastest
         build this processor runs (as :data:`SIMD` says); ``"pythran-avx2"`` the fastest at
-        most AVX2; ``"pythran-baseline"`` the build for every processor of the architecture.
+        most AVX2; ``"pythran-baseline"`` the build for every processor of the architecture;
+        ``"numpy"`` the vectorised NumPy/SciPy module ``NAME_np``; ``"python"`` the kernel
+        source run by the interpreter (``NAME_py``).
+
+    Returns
+    -------
+    module
+        A module with the functions of ``mvt/_kernels/NAME.py``, same signatures and results.
 
     Raises
     ------
     ImportError
         If the compiled kernel is asked for (or required by ``MVT_REQUIRE_COMPILED``) and was not
         built.
+    ValueError
+        If ``backend`` is not one of :data:`BACKENDS`.
+
+    Examples
+    --------
+    >>> from mvt._kernels import load
+    >>> load("_laplace", "numpy").__name__
+    'mvt._kernels._laplace_np'
     """
     backend = BACKEND if backend is None else backend
     if backend == "python":
         return _plain(name)
+    if backend == "numpy":
+        return _numpy(name)
     if backend not in BACKENDS:
         raise ValueError(f"load: backend must be one of {BACKENDS}, got {backend!r}")
     top = _LEVELS.index(SIMD) if SIMD in _LEVELS else 0
@@ -107,24 +149,56 @@ def load(name: str, backend: str | None = None) -> ModuleType:
     if module is None:
         raise ImportError(
             f"mvt: the compiled kernel mvt._kernels.{name} is not built; rebuild mvt with a C++ "
-            "compiler and pythran, or set MVT_PURE_PYTHON=1 to use the plain Python kernels"
+            "compiler and pythran, or set MVT_BACKEND=numpy to use the NumPy kernels"
         )
     return module
 
 
+# What the plain backends cost, measured at 512x512 against the compiled kernels
+# (benchmarks/bench_backends.py): the warning says it.
+_NUMPY_COST = "about 4x (1-10x) slower than the compiled kernels"
+
+_NOT_COMPILED = (
+    "mvt: the compiled kernels are not built, so mvt runs its NumPy kernels, {cost} "
+    "(measured on 512x512 images). To fix it, install the wheel (`pip install mvt-vision`), "
+    "or install a C++ compiler (g++ or clang++) and rebuild mvt from source "
+    "(`pip install --force-reinstall --no-binary mvt-vision mvt-vision`, or `pip install .` "
+    "in a clone). Set MVT_BACKEND=numpy to choose this backend and silence this warning."
+)
+
+
+def _chosen() -> str | None:
+    """The backend the user chose by environment variable, or None."""
+    name = os.environ.get("MVT_BACKEND", "").strip().lower()
+    if name:
+        if name not in _CHOOSABLE:
+            raise ValueError(f"mvt: MVT_BACKEND must be one of {_CHOOSABLE} (MVT_SIMD caps the "
+                             f"compiled build), got {name!r}")
+        if _flag("MVT_PURE_PYTHON") and name != "python":
+            raise ValueError(f"mvt: MVT_PURE_PYTHON=1 and MVT_BACKEND={name} disagree")
+        return name
+    return "python" if _flag("MVT_PURE_PYTHON") else None
+
+
 def _decide_backend() -> str:
-    if _flag("MVT_PURE_PYTHON"):
+    chosen = _chosen()
+    if chosen is not None and not chosen.startswith("pythran"):
         if _flag("MVT_REQUIRE_COMPILED"):
-            raise ImportError("mvt: MVT_PURE_PYTHON and MVT_REQUIRE_COMPILED are both set")
-        return "python"
+            raise ImportError(f"mvt: MVT_BACKEND={chosen} (or MVT_PURE_PYTHON) and "
+                              "MVT_REQUIRE_COMPILED are both set")
+        return chosen
     if _compiled("_pnm") is not None:
         return "pythran"
-    if _flag("MVT_REQUIRE_COMPILED"):
+    if chosen is not None or _flag("MVT_REQUIRE_COMPILED"):
         raise ImportError(
-            "mvt: MVT_REQUIRE_COMPILED=1 but the compiled kernels are not built "
-            "(was mvt built without a C++ compiler or pythran?)"
+            f"mvt: {'MVT_BACKEND=' + chosen if chosen else 'MVT_REQUIRE_COMPILED=1'} but the "
+            "compiled kernels are not built (was mvt built without a C++ compiler or pythran?)"
         )
-    return "python"
+    message = _NOT_COMPILED.format(cost=_NUMPY_COST)
+    logging.getLogger("mvt").warning(message)
+    # stacklevel: past this module's import machinery, towards the user's first call
+    warnings.warn(message, UserWarning, stacklevel=2)
+    return "numpy"
 
 
 BACKEND: str = _decide_backend()
@@ -143,7 +217,7 @@ _SIMD_BUILDS = _simd_builds()
 
 
 def _decide_simd() -> str:
-    if BACKEND != "pythran":
+    if BACKEND not in BACKENDS[:3]:
         return "none"
     cap = os.environ.get("MVT_SIMD", "").strip().lower()
     cap = _LEVELS.index(cap) if cap in _LEVELS else len(_LEVELS) - 1
