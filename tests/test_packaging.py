@@ -78,7 +78,7 @@ def test_import_is_cheap():
 
 
 def test_backend_is_reported():
-    assert mvt.BACKEND in ("pythran", "python")
+    assert mvt.BACKEND in ("pythran", "numpy", "python")
     levels = ("avx512", "avx2", "baseline") if mvt.BACKEND == "pythran" else ("none",)
     assert mvt.SIMD in levels
 
@@ -123,7 +123,8 @@ def test_simd_flag_caps_the_builds(cap):
                          text=True, env=env,
                          check=True)
     if mvt.BACKEND != "pythran":
-        expected = f"none mvt._kernels.{kernel}_py"
+        suffix = {"numpy": "_np", "python": "_py"}[mvt.BACKEND]
+        expected = f"none mvt._kernels.{kernel}{suffix}"
     else:
         level = min(_LEVELS.index(cap), _LEVELS.index(mvt.SIMD))  # never above what runs here
         suffix = "" if level == 0 else "_" + _LEVELS[level]
