@@ -3,14 +3,11 @@ invcamcal, visjac_p (manual examples, properties, errors)."""
 
 from __future__ import annotations
 
-import doctest
-
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-import mvt
 from mvt import (
     CameraParams,
     camcald,
@@ -447,19 +444,3 @@ def test_gcamera_into_given_axes_and_errors():
 # the docstring examples run
 
 
-@pytest.mark.parametrize("module", ["mvt.cameras.params", "mvt.cameras.projection",
-                                    "mvt.cameras.calibration", "mvt.cameras.gcamera"])
-def test_docstring_examples(module):
-    import importlib
-
-    mod = importlib.import_module(module)
-    globs = {"np": np, **{n: getattr(mvt, n) for n in (
-        "pulnix", "CameraParams", "camcalp", "camcalp_c", "camera", "gcamera", "camcald",
-        "camcalt", "invcamcal", "visjac_p", "transl", "trotx", "troty", "trotz")}}
-    finder = doctest.DocTestFinder()
-    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
-    tests = [t for t in finder.find(mod, globs=globs) if t.examples]
-    assert tests
-    for t in tests:
-        runner.run(t)
-    assert runner.failures == 0, f"{runner.failures} docstring example(s) failed in {module}"

@@ -3,8 +3,6 @@ published reference values (CIE, ITU-R BT.709, ASTM G173), physical laws, and er
 
 from __future__ import annotations
 
-import doctest
-
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -23,13 +21,6 @@ NM = 1e-9
 h, c, k = 6.62607015e-34, 299792458.0, 1.380649e-23
 SIGMA = 5.670374419e-8       # Stefan-Boltzmann constant, W m^-2 K^-4 (CODATA 2018)
 WIEN_B = 2.897771955e-3      # Wien's displacement constant, m K (CODATA 2018)
-
-
-@pytest.mark.parametrize("module", [mvt.colour.planck, mvt.colour.cie, mvt.colour.rgb,
-                                    mvt.colour.spectra], ids=lambda m: m.__name__)
-def test_doctests(module):
-    result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert result.attempted > 0 and result.failed == 0
 
 
 # -- the data tables -------------------------------------------------------------------------

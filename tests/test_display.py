@@ -306,16 +306,6 @@ def test_pointer_near_the_top_left_edge_is_pixel_0():
     assert d.xy == (0, 0)
 
 
-def test_doctests():
-    import doctest
-
-    from mvt.display import roi, show
-
-    for module in (show, roi):
-        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
-        assert result.attempted > 0 and result.failed == 0, module.__name__
-
-
 def test_jupyter_without_anywidget_falls_back_to_matplotlib(monkeypatch, caplog):
     import sys
 

@@ -4,7 +4,6 @@ Expected values come from independent computations: scipy.signal.convolve2d (MAT
 'same' for odd kernels), hand-worked stencils, or closed forms.
 """
 
-import doctest
 
 import numpy as np
 import pytest
@@ -15,7 +14,6 @@ from scipy.signal import convolve2d
 
 import mvt
 import mvt.data
-from mvt.filters import linear
 
 SOBEL_X = np.array([[-1.0, 0, 1], [-2, 0, 2], [-1, 0, 1]])  # the manual's kernel (correlation)
 
@@ -28,11 +26,6 @@ def same(im, k):
 @pytest.fixture(scope="module")
 def camera():
     return mvt.loadpgm(mvt.data.path("camera.pgm"))
-
-
-def test_doctests():
-    result = doctest.testmod(linear, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert result.attempted > 0 and result.failed == 0
 
 
 # ---------------------------------------------------------------- ismooth

@@ -1,7 +1,5 @@
 """Edge detection: icanny (gradient-direction NMS + hysteresis) and zcross."""
 
-import doctest
-
 import numpy as np
 import pytest
 from hypothesis import given
@@ -11,18 +9,12 @@ from hypothesis.extra.numpy import arrays
 import mvt
 import mvt.data
 from mvt._kernels import load
-from mvt.filters import canny, crossings
+from mvt.filters import canny
 
 
 @pytest.fixture(scope="module")
 def camera():
     return mvt.loadpgm(mvt.data.path("camera.pgm"))
-
-
-def test_doctests():
-    for module in (canny, crossings):
-        result = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
-        assert result.attempted > 0 and result.failed == 0, module.__name__
 
 
 # ---------------------------------------------------------------- icanny

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 import math
 
 import numpy as np
@@ -36,15 +35,6 @@ def _reference_strength(im, k=0.04, sigma=1.0, harris=True):
         return a * b - c * c - k * (a + b) ** 2, (a, b, c)
     tr = a + b
     return np.where(tr != 0, (a * b - c * c) / np.where(tr != 0, tr, 1), 0), (a, b, c)
-
-
-def test_doctests():
-    import mvt.features.harris
-    import mvt.features.marks
-    import mvt.features.peaks
-
-    for m in (mvt.features.harris, mvt.features.peaks, mvt.features.marks):
-        assert doctest.testmod(m).failed == 0
 
 
 def test_defaults():

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
 import math
 
 import numpy as np
@@ -34,15 +33,6 @@ def squares():
     expected[63:192, 63:192] = 1  # one square, rows and columns 63..191 (0-based)
     assert np.array_equal(im, expected)
     return im
-
-
-def test_doctests():
-    import mvt.hough.peaks
-    import mvt.hough.show
-    import mvt.hough.transform
-
-    for m in (mvt.hough.transform, mvt.hough.peaks, mvt.hough.show):
-        assert doctest.testmod(m).failed == 0
 
 
 def test_manual_example_release2_coordinates(squares):

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import doctest
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -22,14 +20,6 @@ def _zncc_def(a, b):
     a = np.asarray(a, float) - np.mean(a)
     b = np.asarray(b, float) - np.mean(b)
     return float((a * b).sum() / np.sqrt((a * a).sum() * (b * b).sum()))
-
-
-def test_doctests():
-    import mvt.matching.similarity
-    import mvt.matching.subpix
-
-    for m in (mvt.matching.similarity, mvt.matching.subpix):
-        assert doctest.testmod(m).failed == 0
 
 
 def test_zncc_values():

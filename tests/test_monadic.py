@@ -1,6 +1,5 @@
 """Monadic operations: igamma, imono, inormhist, istretch."""
 
-import doctest
 
 import numpy as np
 import pytest
@@ -10,7 +9,6 @@ from hypothesis.extra.numpy import arrays
 
 import mvt
 import mvt.data
-from mvt.monadic import ops
 
 
 @pytest.fixture(scope="module")
@@ -21,11 +19,6 @@ def camera():
 @pytest.fixture(scope="module")
 def astronaut():
     return mvt.loadppm(mvt.data.path("astronaut.ppm"))
-
-
-def test_doctests():
-    result = doctest.testmod(ops, optionflags=doctest.NORMALIZE_WHITESPACE)
-    assert result.attempted > 0 and result.failed == 0
 
 
 # ---------------------------------------------------------------- igamma

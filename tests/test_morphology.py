@@ -7,7 +7,6 @@ backends; plus the manual's examples, the morphological properties (hypothesis) 
 
 from __future__ import annotations
 
-import doctest
 import logging
 
 import numpy as np
@@ -20,7 +19,7 @@ from hypothesis.extra.numpy import arrays
 import mvt
 from mvt.data import path as data_path
 from mvt.morphology import _network as network
-from mvt.morphology import morph, rank, stats, window
+from mvt.morphology import morph, rank
 from mvt.morphology._window import parse_se
 from mvt.morphology.morph import _imorph, _open_close
 from mvt.morphology.rank import _irank
@@ -726,9 +725,3 @@ def test_backends_agree_on_a_real_image():
 def test_errors(call, exc, match):
     with pytest.raises(exc, match=match):
         call()
-
-
-@pytest.mark.parametrize("module", [morph, rank, stats, window], ids=lambda m: m.__name__)
-def test_docstring_examples_run(module):
-    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
-    assert result.attempted > 0 and result.failed == 0

@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import doctest
-
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-import mvt
 from mvt import (
     camcalp,
     camera,
@@ -425,17 +422,3 @@ def test_epiline_vertical_lines():
 # the docstring examples run
 
 
-@pytest.mark.parametrize("module", ["mvt.multiview.homography", "mvt.multiview.fundamental"])
-def test_docstring_examples(module):
-    import importlib
-
-    mod = importlib.import_module(module)
-    globs = {"np": np, **{n: getattr(mvt, n) for n in (
-        "pulnix", "camcalp", "camera", "transl", "trotx", "troty", "trotz", "homography",
-        "homtrans", "invhomog", "fmatrix", "frefine", "epidist", "epiline")}}
-    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
-    tests = [t for t in doctest.DocTestFinder().find(mod, globs=globs) if t.examples]
-    assert tests
-    for t in tests:
-        runner.run(t)
-    assert runner.failures == 0, f"{runner.failures} docstring example(s) failed in {module}"

@@ -27,6 +27,20 @@ class FormatError(ValueError):
         Byte offset from the start of the file of the problem.
     reason : str
         What was wrong there.
+
+    Examples
+    --------
+    A PGM header whose maxval is 0: the 0 is the eighth byte of ``b"P5 2 2 0"``, offset 7.
+
+    >>> import os, tempfile
+    >>> path = os.path.join(tempfile.mkdtemp(), "bad.pgm")
+    >>> with open(path, "wb") as f:
+    ...     _ = f.write(b"P5 2 2 0\\n")
+    >>> try:
+    ...     mvt.loadpgm(path)
+    ... except mvt.FormatError as err:
+    ...     print(err.offset, isinstance(err, ValueError), err.filename == path)
+    7 True True
     """
 
     def __init__(self, filename: str | os.PathLike | None, offset: int | None, reason: str):

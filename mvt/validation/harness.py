@@ -8,6 +8,7 @@ import importlib
 import json
 import math
 import pkgutil
+import re
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator
@@ -16,7 +17,13 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Row", "check", "compare", "discover", "run", "write_report"]
+__all__ = ["Row", "check", "compare", "discover", "function_table", "functions_of", "manual_names",
+           "no_equivalent", "run", "write_report"]
+
+# What kind of row: a measured comparison, or the statement that no independent equivalent
+# exists (the function is then covered by the tests the row names).
+COMPARISON = "comparison"
+NO_EQUIVALENT = "no equivalent"
 
 # Where the report goes unless the caller names a folder: below the current directory, never
 # inside the installed package.
@@ -30,6 +37,11 @@ class Row:
     ``intended_difference`` is ``None`` for an ordinary comparison, or the reason why mvt
     deliberately differs from the reference (CONVENTIONS 1.3); such a row still passes or fails
     against its own tolerance, which then states how large the known difference is allowed to be.
+
+    ``kind`` is ``"comparison"``, or ``"no equivalent"`` for a function that no reference
+    library computes (a display, a camera, a file of the toolbox's own): such a row measures
+    nothing, says why in ``detail`` and names the tests that cover the function in ``tests``
+    (``"tests/test_x.py::test_name"``).
     """
 
     function: str
@@ -41,12 +53,46 @@ class Row:
     intended_difference: str | None = None
     check: str = ""
     detail: str = ""
+    kind: str = COMPARISON
+    tests: tuple[str, ...] = ()
 
     def asdict(self) -> dict[str, Any]:
         d = dataclasses.asdict(self)
         if not math.isfinite(d["max_error"]):
             d["max_error"] = str(d["max_error"])
+        d["tests"] = list(d["tests"])
         return d
+
+
+def no_equivalent(function: str, reason: str, tests: Iterable[str]) -> Row:
+    """A row saying that ``function`` has no independent equivalent, and which tests cover it."""
+    tests = tuple(tests)
+    if not tests:
+        raise ValueError(f"no_equivalent: {function} needs the tests that cover it")
+    return Row(function, "(no independent equivalent)", "", 0.0, 0.0, True, None,
+               detail=reason, kind=NO_EQUIVALENT, tests=tests)
+
+
+def manual_names() -> list[str]:
+    """Every public name of mvt that the report must cover: ``mvt.__all__`` without the four
+    names that say how the kernels run (``BACKEND``, ``SIMD``, ``get/set_num_threads``)."""
+    import mvt
+
+    return [n for n in mvt.__all__ if n not in _NOT_VALIDATED]
+
+
+_NOT_VALIDATED = frozenset({"BACKEND", "SIMD", "get_num_threads", "set_num_threads"})
+
+
+def functions_of(row: Row, names: Iterable[str] | None = None) -> list[str]:
+    """The mvt names a row is about: the words of its ``function`` text that are public names
+    (``"camera (camcalp_c)"`` is about ``camera`` and ``camcalp_c``)."""
+    known = set(manual_names() if names is None else names)
+    found: list[str] = []
+    for word in re.findall(r"[A-Za-z_][A-Za-z0-9_]*", row.function):
+        if word in known and word not in found:
+            found.append(word)
+    return found
 
 
 _REGISTRY: dict[str, Callable[[], Iterable[Row]]] = {}
@@ -130,15 +176,75 @@ def run(only: str | None = None) -> list[Row]:
     return rows
 
 
-def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR, elapsed: float = 0.0) -> Path:
-    """Write ``index.html`` and ``summary.json`` into ``directory``; return the HTML path."""
+def _ratio(r: Row) -> float:
+    if r.max_error <= r.tolerance:
+        return r.max_error / r.tolerance if r.tolerance > 0 else 0.0
+    return r.max_error / r.tolerance if r.tolerance > 0 else math.inf
+
+
+def _json_float(x: float) -> float | str:
+    return x if math.isfinite(x) else str(x)
+
+
+def _chapter(name: str) -> str:
+    import mvt
+
+    # the subpackage that defines the name: mvt.features.histogram -> "features"
+    return getattr(mvt, name).__module__.split(".")[1]
+
+
+def function_table(rows: list[Row]) -> list[dict[str, Any]]:
+    """One entry per public name (:func:`manual_names`), in alphabetical order: its chapter,
+    the checks and rows about it, the worst row (largest error / tolerance), the intended
+    differences with their reasons, and for a name with no equivalent the reason and tests.
+    A name no row is about has ``"rows": 0`` (and ``"covered": false``)."""
+    names = manual_names()
+    about: dict[str, list[Row]] = {n: [] for n in names}
+    for r in rows:
+        for n in functions_of(r, names):
+            about[n].append(r)
+    table = []
+    for n in sorted(names):
+        rs = about[n]
+        measured = [r for r in rs if r.kind == COMPARISON]
+        none = [r for r in rs if r.kind == NO_EQUIVALENT]
+        worst = max(measured, key=_ratio) if measured else None
+        table.append({
+            "function": n,
+            "chapter": _chapter(n),
+            "covered": bool(rs),
+            "checks": sorted({r.check for r in rs}),
+            "rows": len(rs),
+            "comparisons": len(measured),
+            "passed": all(r.passed for r in rs),
+            "failed": sum(not r.passed for r in rs),
+            "worst": None if worst is None else {
+                "reference": worst.reference, "input": worst.input,
+                "max_error": _json_float(worst.max_error), "tolerance": worst.tolerance,
+                "passed": worst.passed, "check": worst.check},
+            "intended_differences": [
+                {"reference": r.reference, "input": r.input, "reason": r.intended_difference,
+                 "max_error": _json_float(r.max_error), "tolerance": r.tolerance}
+                for r in measured if r.intended_difference is not None],
+            "no_equivalent": None if not none else " ".join(r.detail for r in none),
+            "tests": sorted({t for r in none for t in r.tests}),
+        })
+    return table
+
+
+def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR,
+                 elapsed: float = 0.0) -> Path:
+    """Write ``index.html``, ``summary.json`` (one entry per row) and ``functions.json`` (one
+    entry per public name, :func:`function_table`) into ``directory``; return the HTML path."""
     directory.mkdir(parents=True, exist_ok=True)
     summary = [
         {k: r.asdict()[k] for k in ("function", "reference", "input", "max_error", "tolerance",
-                                     "passed", "intended_difference")}
+                                     "passed", "intended_difference", "kind", "tests")}
         for r in rows
     ]
     (directory / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    functions = function_table(rows)
+    (directory / "functions.json").write_text(json.dumps(functions, indent=1) + "\n")
     n_fail = sum(not r.passed for r in rows)
     n_int = sum(r.intended_difference is not None for r in rows)
     body = []
@@ -148,6 +254,10 @@ def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR, elapsed:
         note = html.escape(r.intended_difference or "")
         if r.detail:
             note += (" " if note else "") + f"<small>{html.escape(r.detail)}</small>"
+        if r.kind == NO_EQUIVALENT:
+            cls, status = "none", "no equivalent"
+            note += "<br><small>tested by " + ", ".join(
+                f"<code>{html.escape(t)}</code>" for t in r.tests) + "</small>"
         body.append(
             f"<tr class='{cls}'><td>{html.escape(r.function)}</td>"
             f"<td><code>{html.escape(r.reference)}</code></td><td>{html.escape(r.input)}</td>"
@@ -170,6 +280,18 @@ def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR, elapsed:
          f"</th></tr>" if id(r) in anchors else "") + line
         for r, line in zip(rows, body, strict=True)
     ]
+    per_function = []
+    for f in functions:
+        only_none = bool(f["no_equivalent"]) and not f["comparisons"]
+        cls = "fail" if not (f["passed"] and f["covered"]) else ("none" if only_none else "pass")
+        worst = (f"{float(f['worst']['max_error']):.3g} / {f['worst']['tolerance']:.3g}"
+                 if f["worst"] else "")
+        note = f["no_equivalent"] or ("" if f["covered"] else "NOT COVERED")
+        per_function.append(
+            f"<tr class='{cls}'><td>{html.escape(f['function'])}</td>"
+            f"<td>{html.escape(f['chapter'])}</td><td>{f['comparisons']}</td><td>{worst}</td>"
+            f"<td>{len(f['intended_differences'])}</td><td>{html.escape(note)}</td></tr>")
+    n_none = sum(1 for f in functions if f["no_equivalent"] and not f["comparisons"])
     page = f"""<!doctype html>
 <html><head><meta charset="utf-8"><title>mvt validation report</title>
 <style>
@@ -177,7 +299,7 @@ body {{ font-family: sans-serif; margin: 2em; }}
 table {{ border-collapse: collapse; }}
 td, th {{ border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }}
 th {{ background: #eee; }}
-tr.fail {{ background: #fdd; }} tr.intended {{ background: #ffd; }}
+tr.fail {{ background: #fdd; }} tr.intended {{ background: #ffd; }} tr.none {{ background: #eef; }}
 </style></head><body>
 <h1>mvt validation report</h1>
 <p>{len(rows)} comparisons, {len(rows) - n_fail} passed, {n_fail} failed;
@@ -185,6 +307,12 @@ tr.fail {{ background: #fdd; }} tr.intended {{ background: #ffd; }}
 <code>docs/differences-from-r2.md</code>. Run time {elapsed:.1f} s.</p>
 <table><thead><tr><th>checks</th><th>functions</th><th>rows</th><th>passed</th>
 <th>intended differences</th></tr></thead><tbody>{summary_rows}</tbody></table>
+<h2>Every function</h2>
+<p>{len(functions)} public names: {len(functions) - n_none} compared with a reference,
+{n_none} with no independent equivalent (blue; the tests that cover them are named below).</p>
+<table><thead><tr><th>function</th><th>chapter</th><th>comparisons</th>
+<th>worst error / tolerance</th><th>intended differences</th><th>no equivalent</th></tr>
+</thead><tbody>{''.join(per_function)}</tbody></table>
 <h2>Every comparison</h2>
 <table><thead><tr><th>function</th><th>reference</th><th>input</th><th>max error</th>
 <th>tolerance</th><th>result</th><th>intended difference / note</th></tr></thead>
@@ -212,5 +340,10 @@ def main(argv: list[str] | None = None) -> int:
     for r in failed:
         print(f"FAIL {r.check}: {r.function} vs {r.reference} on {r.input}: "
               f"error {r.max_error:.3g} > {r.tolerance:.3g} {r.detail}")
-    print(f"{len(rows) - len(failed)} passed, {len(failed)} failed: report in {path}")
-    return 1 if failed else 0
+    uncovered = [] if args.only else [
+        f["function"] for f in function_table(rows) if not f["covered"]]
+    if uncovered:
+        print(f"NOT COVERED (no row names them): {', '.join(uncovered)}")
+    print(f"{len(rows) - len(failed)} passed, {len(failed)} failed: report in {path} "
+          f"({time.perf_counter() - t0:.1f} s)")
+    return 1 if failed or uncovered else 0

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 import mvt
-from mvt.validation.harness import check, compare
+from mvt.validation.harness import check, compare, no_equivalent
 
 
 def _lookat(c, target=(0.01, -0.02, 0.0), up=(0, 1, 0)):
@@ -129,3 +129,121 @@ def camcalt_vs_calibrateCamera():
         centre = -R.T @ tvecs[0].ravel()
         yield compare("camcalt Tcam position", "cv2.calibrateCamera -R^T t (metres)", name,
                       Tcam[:3, 3], centre, tolerance=2e-3)
+
+
+@check
+def camcalp_vs_projectPoints():
+    import cv2
+
+    # the thin-lens model with image inversion is a central projection from the focal point
+    # (0, 0, f) looking along -z: in that frame (x, -y, f - z), K has f·px and -f·py
+    rng = np.random.default_rng(3)
+    cp = mvt.pulnix()
+    for name, T in (("camera at origin", np.eye(4)),
+                    ("camera moved and rotated", mvt.transl(0.2, 0.1, -1) @ mvt.troty(0.15))):
+        pts = rng.uniform(-1, 1, (40, 3)) + [0, 0, 5]
+        uv = mvt.camera(mvt.camcalp(cp, T), pts)
+        flip = np.diag([1.0, -1, -1, 1])
+        flip[2, 3] = cp.f
+        W = flip @ np.linalg.inv(T)  # world -> the focal point's frame
+        K = np.array([[cp.f * cp.px, 0, cp.u0], [0, -cp.f * cp.py, cp.v0], [0, 0, 1]])
+        ref = cv2.projectPoints(pts, cv2.Rodrigues(W[:3, :3])[0], W[:3, 3], K,
+                                None)[0].reshape(-1, 2)
+        yield compare("camera (camcalp)", "cv2.projectPoints, focal point frame",
+                      f"pulnix, 40 points, {name}", uv, ref, tolerance=1e-9)
+
+
+@check
+def camcald_vs_composed_projection_matrix():
+    import cv2
+
+    # OpenCV composes K [R | t] (Rodrigues); camcald estimates it from exact projections
+    rng = np.random.default_rng(8)
+    K = np.array([[800.0, 0, 320], [0, 780, 250], [0, 0, 1]])
+    for k in range(3):
+        rvec = rng.normal(0, 0.3, 3)
+        tvec = np.array([0.1, -0.2, 4.0]) + rng.normal(0, 0.2, 3)
+        P = K @ np.hstack([cv2.Rodrigues(rvec)[0], tvec[:, None]])
+        xyz = rng.uniform(-1, 1, (20, 3))
+        uv = cv2.projectPoints(xyz, rvec, tvec, K, None)[0].reshape(-1, 2)
+        C = mvt.camcald(np.hstack([xyz, uv])).C
+        # C[2, 3] = 1 (Release 2's scale); exact data, SVD in double precision
+        yield compare("camcald", "K [R | t] composed with cv2.Rodrigues, / P[2, 3]",
+                      f"20 exact points, random pose {k + 1}", C, P / P[2, 3], tolerance=1e-9,
+                      relative=True)
+
+
+@check
+def visjac_p_vs_finite_differences():
+    # the point moves relative to the camera as dP/dt = T + w x P; its image velocity by
+    # central differences of camera() (step 1e-6 s: truncation ~1e-12, rounding ~1e-10
+    # relative), against J @ [T, w]
+    rng = np.random.default_rng(4)
+    f = 800.0  # focal length in pixels (cp as a number: u0 = v0 = 0, unit scale factors)
+    C = mvt.camcalp_c(mvt.CameraParams(f=f, u0=0, v0=0, px=1, py=1))
+    P = rng.uniform(-1, 1, (10, 3)) + [0, 0, 3]
+    uv = mvt.camera(C, P)
+    J = mvt.visjac_p(uv, P[:, 2], f)
+    num = np.empty((2 * len(P), 6))
+    h = 1e-6
+    for k in range(6):
+        vel = np.zeros(6)
+        vel[k] = 1
+        dP = vel[:3] + np.cross(vel[3:], P)
+        num[:, k] = ((mvt.camera(C, P + h * dP) - mvt.camera(C, P - h * dP)) / (2 * h)).ravel()
+    yield compare("visjac_p", "central differences of camera(camcalp_c)",
+                  "10 random points, f = 800 px", J, num, tolerance=1e-7, relative=True)
+    # CameraParams: the Tx, Ty columns are in consistent units (pixels per metre); in the Tz
+    # column Release 2's formula scales u - u0, already in pixels, by px (py) once more
+    cp = mvt.pulnix()
+    C = mvt.camcalp_c(cp)
+    uv = mvt.camera(C, P)
+    J = mvt.visjac_p(uv, P[:, 2], cp)
+    for k in range(3):
+        vel = np.zeros(3)
+        vel[k] = 1
+        num[:, k] = ((mvt.camera(C, P + h * vel) - mvt.camera(C, P - h * vel)) / (2 * h)).ravel()
+    yield compare("visjac_p", "central differences of camera(camcalp_c(pulnix()))",
+                  "10 random points, Tx and Ty columns", J[:, :2], num[:, :2],
+                  tolerance=1e-7, relative=True)
+    scale = np.tile([cp.px, cp.py], len(P))
+    yield compare("visjac_p", "px (py) x central differences of camera(camcalp_c(pulnix()))",
+                  "10 random points, Tz column", J[:, 2], scale * num[:, 2],
+                  tolerance=1e-7, relative=True,
+                  intended_difference="Release 2's formula with CameraParams mixes units (u, v "
+                  "in pixels scaled again by px, py); kept because the manual's visjac_p example "
+                  "depends on it. The Tz column is the true one times px (py) exactly; the "
+                  "rotational columns are compared only with f in pixels (row above)")
+
+
+@check
+def transforms_vs_scipy_rotation():
+    from scipy.spatial.transform import Rotation
+
+    for a in (-2.5, -0.3, 0.0, 0.7, np.pi / 2, 3.0):
+        for fn, axis in ((mvt.trotx, "x"), (mvt.troty, "y"), (mvt.trotz, "z")):
+            ref = np.eye(4)
+            ref[:3, :3] = Rotation.from_euler(axis, a).as_matrix()
+            yield compare(fn.__name__, f"scipy Rotation.from_euler('{axis}')", f"{a:g} rad",
+                          fn(a), ref, tolerance=1e-15)
+    ref = np.eye(4)
+    ref[:3, 3] = [1.5, -2, 0.25]
+    yield compare("transl", "identity with the translation column", "(1.5, -2, 0.25)",
+                  mvt.transl(1.5, -2, 0.25), ref, tolerance=0)
+    yield compare("transl", "identity with the translation column", "[1.5, -2, 0.25]",
+                  mvt.transl([1.5, -2, 0.25]), ref, tolerance=0)
+
+
+@check
+def cameras_without_equivalent():
+    yield no_equivalent(
+        "gcamera", "a matplotlib drawing of camera() projections; the projections themselves "
+        "are camera's rows",
+        ["tests/test_cameras.py::test_gcamera_points_then_lines_update_artists",
+         "tests/test_cameras.py::test_gcamera_into_given_axes_and_errors"])
+    yield no_equivalent(
+        "pulnix", "the manual's calibration data of one camera, checked against the manual",
+        ["tests/test_cameras.py::test_pulnix_values"])
+    yield no_equivalent(
+        "CameraParams", "a record of intrinsic parameters (used by every camera row)",
+        ["tests/test_cameras.py::test_camcalp_c_central_formula_and_vector_form"])

@@ -190,3 +190,20 @@ def solar_vs_astm_g173_totals():
         got = np.trapezoid(mvt.solar(wl * NM, spectrum), wl)
         yield compare("solar", f"ASTM G173-03 stated total, {spectrum}", "280..4000 nm",
                       got, total, tolerance=0.1)
+
+
+@check
+def ccdresponse_vs_scipy_bspline():
+    from scipy.interpolate import make_interp_spline
+
+    # Release 2's not-a-knot cubic through its data points, built another way: the B-spline
+    # interpolant of make_interp_spline (k=3 is not-a-knot), clipped to 0..1 as ccdresponse
+    pts = mvt.colour.CCD_RESPONSE_POINTS
+    spl = make_interp_spline(pts[:, 0], pts[:, 1] / 100, k=3)
+    lam = np.arange(300, 1001, 1.0)
+    yield compare("ccdresponse", "scipy make_interp_spline(k=3) clipped to [0, 1]",
+                  "300..1000 nm every 1 nm", mvt.ccdresponse(lam * NM),
+                  np.clip(spl(lam), 0, 1), tolerance=1e-12)
+    # the data points themselves, from the manual's table (percent)
+    yield compare("ccdresponse", "the data points (interpolated exactly)", "the 9 data points",
+                  mvt.ccdresponse(pts[:, 0] * NM), pts[:, 1] / 100, tolerance=1e-12)

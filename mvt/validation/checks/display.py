@@ -10,7 +10,7 @@ import numpy as np
 import mvt
 from mvt.data import path as data_path
 from mvt.display.show import _line_profile, _render
-from mvt.validation.harness import check, compare
+from mvt.validation.harness import check, compare, no_equivalent
 
 
 def _images():
@@ -85,3 +85,12 @@ def display_mapping_vs_skimage_rescale_intensity():
         yield compare("idisp2 clip [lo, hi]", "skimage.exposure.rescale_intensity(clipped)",
                       f"{name}, 10th..90th percentile", _render(im, (lo, hi), 256), ref,
                       tolerance=1.0)
+
+
+@check
+def display_without_equivalent():
+    yield no_equivalent(
+        "xv", "starts an external viewer program on a temporary PNM file (the file is savepnm's, "
+        "checked in the pnm rows)",
+        ["tests/test_io_xv.py::test_shows_the_image_without_blocking_and_removes_the_file",
+         "tests/test_io_xv.py::test_colour_image_is_a_ppm"])

@@ -182,3 +182,25 @@ def icanny_vs_cv2_pipeline():
                                   f"{name} sigma={sigma} th1={th1} th0={th0}", ours, theirs,
                                   tolerance=0.12 if defaults else 0.05,
                                   intended=_CV2_DEFAULTS_NOTE if defaults else None)
+
+
+@check
+def zcross_vs_sign_change_count():
+    from scipy.ndimage import gaussian_laplace
+
+    cam = mvt.loadpgm(data_path("camera.pgm")).astype(float)
+    rng = np.random.default_rng(2)
+    for name, im in (("camera.pgm, scipy gaussian_laplace sigma=2", gaussian_laplace(cam, 2)),
+                     ("random integers -3..3, 50x70", rng.integers(-3, 4, (50, 70)).astype(float))):
+        z = mvt.zcross(im)
+        # a crossing is counted where a pixel is negative and its right or lower neighbour is
+        # not: count the sign changes along rows and along columns from their definition
+        neg = im < 0
+        right = np.zeros_like(neg)
+        right[:, :-1] = neg[:, :-1] & ~neg[:, 1:]
+        down = np.zeros_like(neg)
+        down[:-1] = neg[:-1] & ~neg[1:]
+        yield compare("zcross", "negative-to-non-negative changes right or down (NumPy)", name,
+                      z, right | down, tolerance=0)
+        yield compare("zcross", "number of pixels with a sign change right or down",
+                      f"{name} (count)", int(z.sum()), int((right | down).sum()), tolerance=0)

@@ -8,7 +8,7 @@ import numpy as np
 
 import mvt
 from mvt.data import path as data_path
-from mvt.validation.harness import check, compare
+from mvt.validation.harness import check, compare, no_equivalent
 
 
 def _edge_images():
@@ -102,3 +102,31 @@ def houghpeaks_vs_skimage_hough_line_peaks():
                       np.max(err_d), 0, 1.5)
         yield compare("houghpeaks", name, "4 drawn lines 200x240, theta (rad)",
                       np.max(err_t), 0, math.radians(1.5))
+
+
+@check
+def houghoverlay_vs_line_equation():
+    from matplotlib.figure import Figure
+
+    ax = Figure().add_subplot()
+    ax.imshow(np.zeros((120, 160)))
+    p = np.array([[30.0, 0.0], [60.0, np.pi / 2], [80.0, 0.4], [50.0, 1.2], [-20.0, -0.9]])
+    lines = mvt.houghoverlay(p, "g", ax=ax)
+    err = []
+    for (d, theta), h in zip(p, lines, strict=True):
+        x, y = np.asarray(h.get_xdata(), float), np.asarray(h.get_ydata(), float)
+        # every drawn point satisfies d = y cos(theta) + x sin(theta), x the column
+        err.append(np.max(np.abs(y * np.cos(theta) + x * np.sin(theta) - d)))
+    yield compare("houghoverlay", "d = y cos(theta) + x sin(theta) at the drawn points",
+                  "5 lines on a 160x120 image (pixels)", np.array(err), np.zeros(len(p)),
+                  tolerance=1e-12)
+
+
+@check
+def hough_without_equivalent():
+    yield no_equivalent(
+        "houghshow", "draws the accumulator as an image; the accumulator is ihough's rows",
+        ["tests/test_hough.py::test_houghshow_and_overlay"])
+    yield no_equivalent(
+        "HoughParams", "the documented defaults of ihough's options, checked against the manual",
+        ["tests/test_hough.py::test_defaults"])

@@ -22,7 +22,7 @@ import numpy as np
 import mvt
 from mvt.data import path as data_path
 from mvt.io.yuv import _rgb2yuv
-from mvt.validation.harness import Row, check, compare
+from mvt.validation.harness import Row, check, compare, no_equivalent
 
 # OpenCV's YUV420 -> RGB works in 20-bit fixed point: its results are within one level of the
 # exactly rounded BT.601 conversion.
@@ -257,3 +257,15 @@ def pnmfilt_vs_numpy():
                       mvt.pnmfilt(im, "pamflip -lr"), im[:, ::-1], 0)
         yield compare("pnmfilt", "numpy rot90(im, -1)", f"{name} through 'pamflip -cw'",
                       mvt.pnmfilt(im, "pamflip -cw"), np.rot90(im, -1), 0)
+
+
+@check
+def io_without_equivalent():
+    yield no_equivalent(
+        "firewire", "frames come from an IEEE 1394 camera; the tests drive it with a simulated "
+        "capture device", ["tests/test_io_firewire.py::test_rgb_grab_loop",
+                           "tests/test_io_firewire.py::test_yuv_frames_are_422"])
+    yield no_equivalent(
+        "FormatError", "the exception every reader raises for a malformed file, with its byte "
+        "offset", ["tests/test_pnm.py::test_malformed_files_raise_format_error_with_offset",
+                   "tests/test_io_inr.py::test_malformed_files"])

@@ -79,3 +79,55 @@ def zncc_vs_cv2_and_skimage():
                   f"{len(got)} random camera.pgm patch pairs, 3x3..15x15", got, ref_cv, 1e-4)
     yield compare("zncc", "skimage.feature.match_template, same-size patches",
                   f"{len(got)} random camera.pgm patch pairs, 3x3..15x15", got, ref_sk, 1e-9)
+
+
+@check
+def isimilarity_vs_cv2_matchTemplate():
+    import cv2
+
+    cam = mvt.loadpgm(data_path("camera.pgm")).astype(float)
+    rng = np.random.default_rng(21)
+    other = np.roll(cam, (3, -5), axis=(0, 1)) * 0.8 + 30 + rng.normal(0, 2, cam.shape)
+    for w, (x2, y2) in ((3, (120, 260)), (7, (300, 200))):
+        # the window of im2 at c2 as the template, slid over im1 around it: OpenCV's
+        # TM_CCOEFF_NORMED at each position is the ZNCC of the two windows
+        t = other[y2 - w:y2 + w + 1, x2 - w:x2 + w + 1]
+        x0, y0, n = x2 - 12, y2 - 12, 25
+        region = cam[y0 - w:y0 + n - 1 + w + 1, x0 - w:x0 + n - 1 + w + 1]
+        ref = cv2.matchTemplate(region.astype(np.float32), t.astype(np.float32),
+                                cv2.TM_CCOEFF_NORMED)
+        ours = np.array([[mvt.isimilarity(cam, other, [x0 + j, y0 + i], [x2, y2], w)
+                          for j in range(n)] for i in range(n)])
+        # float32 in OpenCV (sums over 49..225 pixels): tolerance 1e-4 of the score's range
+        yield compare("isimilarity", "cv2.matchTemplate(TM_CCOEFF_NORMED), float32",
+                      f"camera.pgm vs shifted, 0.8 gain + 30 + noise, w={w}, 25x25 positions",
+                      ours, ref, tolerance=1e-4)
+    # windows that leave the image score 0 (Release 2's rule, no reference computes it)
+    yield compare("isimilarity", "0 by definition (window outside the image)",
+                  "camera.pgm, centre 2 pixels from the edge, w=5",
+                  mvt.isimilarity(cam, cam, [2, 100], [100, 100], 5), 0.0, tolerance=0)
+
+
+@check
+def subpixel_vs_parabola_vertex():
+    from scipy.ndimage import gaussian_filter
+
+    rng = np.random.default_rng(12)
+    x, y = np.meshgrid(np.arange(50.0), np.arange(40.0))
+    # a Gaussian peak (not a parabola) at (23.4, 17.7) with smoothed noise on it
+    surf = np.exp(-((x - 23.4) ** 2 + (y - 17.7) ** 2) / 18) + 0.01 * gaussian_filter(
+        rng.normal(size=x.shape), 2)
+    i, j = np.unravel_index(np.argmax(surf), surf.shape)
+    # the vertex of the parabola through the three samples along each axis, fitted by
+    # np.polyfit (an independent route to the closed form)
+    px = np.polyfit([-1, 0, 1], surf[i, j - 1:j + 2], 2)
+    py = np.polyfit([-1, 0, 1], surf[i - 1:i + 2, j], 2)
+    ours = mvt.subpixel(surf, int(j), int(i))
+    yield compare("subpixel", "np.polyfit(deg=2) vertex -b / 2a along x and y",
+                  "Gaussian peak + smoothed noise 40x50, its maximum", [ours.ddx, ours.ddy],
+                  [-px[1] / (2 * px[0]), -py[1] / (2 * py[0])], tolerance=1e-9)
+    x, y = np.meshgrid(np.arange(9.0), np.arange(7.0))
+    surf = -2 * (x - 4.3) ** 2 - 0.5 * (y - 2.8) ** 2 + 7
+    # a true paraboloid: the vertex is exact
+    yield compare("subpixel", "the paraboloid's vertex (4.3, 2.8)", "paraboloid 7x9",
+                  list(mvt.subpixel(surf)), [0.3, -0.2], tolerance=1e-12)

@@ -182,3 +182,69 @@ def invhomog_vs_decomposeHomographyMat():
                   "pure rotation (3 equal singular values)", np.r_[s[0].R.ravel(), s[0].t],
                   np.r_[Rs[0].ravel(), Ts[0].ravel()], tolerance=1e-9,
                   detail="OpenCV returns n = 0 for the undetermined plane, mvt NaN")
+
+
+@check
+def epiline_vs_computeCorrespondEpilines():
+    import cv2
+    from matplotlib.figure import Figure
+
+    uv0, uvf = _fmtest(12, 8, 0.3)
+    F = mvt.fmatrix(uv0, uvf)
+    ax = Figure().add_subplot()
+    ax.set_xlim(0, 640)
+    ax.set_ylim(480, 0)
+    drawn = mvt.epiline(F, uv0, ax=ax)
+    lines = cv2.computeCorrespondEpilines(uv0.reshape(-1, 1, 2), 1, F).reshape(-1, 3)
+    # every drawn line's end points lie on OpenCV's line (a^2 + b^2 = 1, so a x + b y + c is
+    # the distance in pixels); double precision on both sides
+    dist = [lines[k] @ np.vstack([h.get_xdata(), h.get_ydata(), np.ones(2)])
+            for k, h in enumerate(drawn)]
+    yield compare("epiline", "cv2.computeCorrespondEpilines (end points' distance, pixels)",
+                  "fmtest set-up, 12 points, axes 640x480", np.array(dist),
+                  np.zeros((len(uv0), 2)), tolerance=1e-9)
+    # the lines span the axes: each end point is on the axes' border (x in {0, 640} or
+    # y in {0, 480}); the error is an end point's distance from the nearest border, pixels
+    ends = np.array([[(x, y) for x, y in zip(h.get_xdata(), h.get_ydata(), strict=True)]
+                     for h in drawn]).reshape(-1, 2)
+    off = np.minimum(np.minimum(np.abs(ends[:, 0]), np.abs(ends[:, 0] - 640)),
+                     np.minimum(np.abs(ends[:, 1]), np.abs(ends[:, 1] - 480)))
+    yield compare("epiline", "the border of the axes (0..640, 0..480)",
+                  "fmtest set-up, 12 lines: end points' distance from the border", off,
+                  np.zeros_like(off), tolerance=1e-9)
+
+
+@check
+def frefine_vs_findFundamentalMat():
+    import cv2
+
+    # exact correspondences: the true F is the unique zero of the Sampson cost, so frefine
+    # started from a perturbed F must return OpenCV's 8-point F (to the solver's tolerance)
+    uv0, uvf = _fmtest(30, 9, 0.0)
+    Fc = cv2.findFundamentalMat(uv0, uvf, cv2.FM_8POINT)[0]
+    rng = np.random.default_rng(2)
+    F0 = _unit(Fc) + rng.normal(0, 1e-3, (3, 3))
+    Fr = mvt.frefine(F0, uv0, uvf)
+    yield compare("frefine", "cv2.findFundamentalMat(FM_8POINT) on exact data",
+                  "fmtest set-up, 30 points, start perturbed by 1e-3 (unit-norm F)",
+                  _unit(Fr), _unit(Fc), tolerance=1e-6)
+    # noisy data: frefine minimises the Sampson distance (computed here from its definition,
+    # Hartley & Zisserman eq. 11.9), so its cost is no larger than that of OpenCV's algebraic
+    # 8-point estimate; the row's error is the excess, if any, in pixels RMS
+    uv0, uvf = _fmtest(30, 9, 0.5)
+    Fc = cv2.findFundamentalMat(uv0, uvf, cv2.FM_8POINT)[0]
+    Fr = mvt.frefine(mvt.fmatrix(uv0, uvf), uv0, uvf)
+    h0 = np.column_stack([uv0, np.ones(len(uv0))])
+    hf = np.column_stack([uvf, np.ones(len(uvf))])
+
+    def sampson_rms(F):
+        Fx, Ftx = h0 @ F.T, hf @ F
+        e = np.sum(hf * Fx, axis=1)
+        return float(np.sqrt(np.mean(e ** 2 / (Fx[:, 0] ** 2 + Fx[:, 1] ** 2 + Ftx[:, 0] ** 2
+                                               + Ftx[:, 1] ** 2))))
+
+    yield compare("frefine", "cv2.findFundamentalMat(FM_8POINT), Sampson distance",
+                  "fmtest set-up, 30 points, 0.5 px noise (excess RMS, pixels)",
+                  max(sampson_rms(Fr) - sampson_rms(Fc), 0.0), 0.0, tolerance=0.0,
+                  detail=f"RMS Sampson distance {sampson_rms(Fr):.4f} px (frefine), "
+                         f"{sampson_rms(Fc):.4f} px (OpenCV)")

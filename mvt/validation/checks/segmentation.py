@@ -8,7 +8,7 @@ import numpy as np
 
 import mvt
 from mvt.data import path as data_path
-from mvt.validation.harness import check, compare
+from mvt.validation.harness import check, compare, no_equivalent
 
 
 def _canonical(labels: np.ndarray) -> np.ndarray:
@@ -109,3 +109,54 @@ def kmeans_vs_cv2_and_scipy():
     yield compare("kmeans", "scipy.cluster.vq.kmeans2 labels",
                   "camera.pgm uint8, 4 clusters (mismatches)",
                   np.count_nonzero(ls.reshape(im.shape) != s1), 0, tolerance=0)
+
+
+def _colour_images():
+    rng = np.random.default_rng(9)
+    yield "astronaut.ppm uint8", mvt.loadppm(data_path("astronaut.ppm"))
+    im = rng.uniform(0, 1, (60, 80, 3))
+    im[::7, ::5] = 0  # black pixels: no chromaticity
+    yield "random float 60x80 with black pixels", im
+
+
+@check
+def colordistance_vs_numpy_definition():
+    for name, im in _colour_images():
+        x = np.asarray(im, np.float64)
+        s = x.sum(axis=2)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            r, g = x[..., 0] / s, x[..., 1] / s  # NaN for black pixels, as colordistance
+        for rg in ((0.5, 0.3), (1 / 3, 1 / 3)):
+            ref = np.sqrt((r - rg[0]) ** 2 + (g - rg[1]) ** 2)
+            # the same ratios and a hypot instead of sqrt of squares: 1e-15 of sqrt(2)
+            yield compare("colordistance", "sqrt((R/S - r0)^2 + (G/S - g0)^2), S = R+G+B",
+                          f"{name}, rg={rg[0]:.3g},{rg[1]:.3g}", mvt.colordistance(im, rg), ref,
+                          tolerance=1e-15)
+
+
+@check
+def colorseg_vs_numpy_definition():
+    rng = np.random.default_rng(10)
+    table = rng.random((256, 256))
+    for name, im in _colour_images():
+        x = np.asarray(im, np.float64)
+        s = x.sum(axis=2)
+        safe = np.where(s == 0, 1, s)
+        # round half away from zero of non-negative values: floor(v + 0.5)
+        ri = np.floor(255 * x[..., 0] / safe + 0.5).astype(int)
+        gi = np.floor(255 * x[..., 1] / safe + 0.5).astype(int)
+        ref = np.where(s == 0, 0.0, table[gi, ri])
+        # a table look-up: the same entries (tolerance 0)
+        yield compare("colorseg", "table[floor(255 G/S + 0.5), floor(255 R/S + 0.5)], 0 if "
+                      "black", f"{name}, random fuzzy table", mvt.colorseg(im, table), ref,
+                      tolerance=0)
+
+
+@check
+def segmentation_without_equivalent():
+    yield no_equivalent(
+        "trainseg", "builds the colorseg table from clicks in a widget or from given pixels; "
+        "the table it builds is checked through colorseg",
+        ["tests/test_segmentation_colour.py::test_trainseg_then_colorseg_classifies_the_training"
+         "_pixels", "tests/test_segmentation_colour.py::test_property_training_every_pixel",
+         "tests/test_widgets.py::test_trainseg_clicks_build_the_core_map"])
