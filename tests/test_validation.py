@@ -100,6 +100,9 @@ def test_report_files(tmp_path):
     assert all(f["covered"] and f["passed"] and f["chapter"] for f in functions)
     # a compared function: its worst row; an intended difference keeps its reason
     assert by_name["ihist"]["comparisons"] > 0 and by_name["ihist"]["worst"] is not None
+    assert by_name["ihist"]["n_rows"] == len(by_name["ihist"]["rows"])
+    assert {r["reference"] for r in by_name["ihist"]["rows"]} >= {
+        "cv2.calcHist(256 bins over [0, 256))"}
     assert by_name["iharris"]["intended_differences"][0]["reason"]
     assert by_name["xv"]["no_equivalent"] and by_name["xv"]["tests"]
     assert by_name["iblobs"]["chapter"] == "features"

@@ -193,11 +193,16 @@ def _chapter(name: str) -> str:
     return getattr(mvt, name).__module__.split(".")[1]
 
 
+_ROW_KEYS = ("function", "reference", "input", "max_error", "tolerance", "passed",
+             "intended_difference", "kind", "tests", "detail", "check")
+
+
 def function_table(rows: list[Row]) -> list[dict[str, Any]]:
     """One entry per public name (:func:`manual_names`), in alphabetical order: its chapter,
-    the checks and rows about it, the worst row (largest error / tolerance), the intended
-    differences with their reasons, and for a name with no equivalent the reason and tests.
-    A name no row is about has ``"rows": 0`` (and ``"covered": false``)."""
+    the checks and rows about it (each row as in ``summary.json``, with its check and note), the
+    worst row (largest error / tolerance), the intended differences with their reasons, and for
+    a name with no equivalent the reason and tests. A name no row is about has
+    ``"n_rows": 0`` and ``"covered": false``."""
     names = manual_names()
     about: dict[str, list[Row]] = {n: [] for n in names}
     for r in rows:
@@ -214,7 +219,8 @@ def function_table(rows: list[Row]) -> list[dict[str, Any]]:
             "chapter": _chapter(n),
             "covered": bool(rs),
             "checks": sorted({r.check for r in rs}),
-            "rows": len(rs),
+            "n_rows": len(rs),
+            "rows": [{k: r.asdict()[k] for k in _ROW_KEYS} for r in rs],
             "comparisons": len(measured),
             "passed": all(r.passed for r in rs),
             "failed": sum(not r.passed for r in rs),
@@ -237,11 +243,7 @@ def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR,
     """Write ``index.html``, ``summary.json`` (one entry per row) and ``functions.json`` (one
     entry per public name, :func:`function_table`) into ``directory``; return the HTML path."""
     directory.mkdir(parents=True, exist_ok=True)
-    summary = [
-        {k: r.asdict()[k] for k in ("function", "reference", "input", "max_error", "tolerance",
-                                     "passed", "intended_difference", "kind", "tests")}
-        for r in rows
-    ]
+    summary = [{k: r.asdict()[k] for k in _ROW_KEYS[:-2]} for r in rows]
     (directory / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     functions = function_table(rows)
     (directory / "functions.json").write_text(json.dumps(functions, indent=1) + "\n")
