@@ -89,6 +89,9 @@ def harris_corners_vs_skimage_corner_peaks():
 # ihist, polygon moments, max2d, and the names with no equivalent
 
 
+_FLOAT_INPUT = "camera.pgm smoothed (scipy, sigma 2) + noise, float64"
+
+
 @check
 def ihist_vs_numpy_and_cv2_calcHist():
     import cv2
@@ -108,17 +111,19 @@ def ihist_vs_numpy_and_cv2_calcHist():
     yield compare("ihist", "cv2.calcHist per plane", "astronaut.ppm uint8 RGB", hc.counts,
                   refc, tolerance=0)
     # float image, default range [min, max], last bin closed: numpy's own rule
+    from scipy.ndimage import gaussian_filter
+
     rng = np.random.default_rng(3)
-    f = mvt.ismooth(cam.astype(float), 2) + rng.normal(0, 3, cam.shape)
+    f = gaussian_filter(cam.astype(float), 2) + rng.normal(0, 3, cam.shape)
     for nbins in (10, 256, 1000):
         hf = mvt.ihist(f, nbins=nbins)
         counts, edges = np.histogram(f, nbins)
-        yield compare("ihist", f"np.histogram(bins={nbins})", "smoothed camera + noise, float64",
-                      hf.counts, counts, tolerance=0)
+        yield compare("ihist", f"np.histogram(bins={nbins})", _FLOAT_INPUT, hf.counts, counts,
+                      tolerance=0)
         # bin centres: the same arithmetic up to rounding, 1e-12 of the range
         yield compare("ihist bins", f"np.histogram(bins={nbins}) edge midpoints",
-                      "smoothed camera + noise, float64", hf.bins, (edges[:-1] + edges[1:]) / 2,
-                      tolerance=1e-12, relative=True)
+                      _FLOAT_INPUT, hf.bins, (edges[:-1] + edges[1:]) / 2, tolerance=1e-12,
+                      relative=True)
     u16 = rng.integers(0, 65536, (200, 300)).astype(np.uint16)
     yield compare("ihist", "cv2.calcHist(256 bins over [0, 65536))", "random uint16 200x300",
                   mvt.ihist(u16).counts,
