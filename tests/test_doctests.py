@@ -24,6 +24,11 @@ import pytest
 import mvt
 
 OPTIONS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
+# NumPy's default printing: the examples show it, and importing colour-science (as the
+# validation checks do) switches the whole process to legacy="1.13" printing
+NUMPY_PRINT = dict(edgeitems=3, infstr="inf", linewidth=75, nanstr="nan", precision=8,
+                   suppress=False, threshold=1000, formatter=None, sign="-", floatmode="maxprec",
+                   legacy=False)
 
 
 def _modules() -> list[str]:
@@ -72,8 +77,9 @@ def test_modules_are_collected():
 def test_examples(name):
     tests = _tests(name)
     runner = doctest.DocTestRunner(optionflags=OPTIONS)
-    for t in tests:
-        runner.run(t)
+    with np.printoptions(**NUMPY_PRINT):
+        for t in tests:
+            runner.run(t)
     result = runner.summarize(verbose=False)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed in {name}"
 

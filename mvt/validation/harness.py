@@ -158,13 +158,23 @@ def discover() -> dict[str, Callable[[], Iterable[Row]]]:
 
 
 def run_check(key: str, func: Callable[[], Iterable[Row]]) -> Iterator[Row]:
-    """Run one check; an exception becomes a failed row instead of stopping the report."""
-    try:
-        for row in func() or ():
-            yield dataclasses.replace(row, check=key)
-    except Exception as exc:  # a broken check is reported, never hidden
-        yield Row(key.split(".")[-1], "(check raised)", "", math.inf, 0.0, False, None, key,
-                  "".join(traceback.format_exception_only(type(exc), exc)).strip())
+    """Run one check; an exception becomes a failed row instead of stopping the report.
+
+    NumPy's print options are restored afterwards: importing colour-science switches them to
+    legacy="1.13" for the whole process.
+    """
+    rows: list[Row] = []
+    failure = None
+    with np.printoptions(**np.get_printoptions()):
+        try:
+            rows.extend(func() or ())
+        except Exception as exc:  # a broken check is reported, never hidden
+            failure = Row(key.split(".")[-1], "(check raised)", "", math.inf, 0.0, False, None,
+                          key, "".join(traceback.format_exception_only(type(exc), exc)).strip())
+    for row in rows:
+        yield dataclasses.replace(row, check=key)
+    if failure is not None:
+        yield failure
 
 
 def run(only: str | None = None) -> list[Row]:
