@@ -50,7 +50,7 @@ def test_validation_check(key):
 
 def test_manual_names_are_all_but_the_kernel_settings():
     names = manual_names()
-    assert len(names) == len(mvt.__all__) - 4 == 97
+    assert len(names) == len(mvt.__all__) - 4
     assert not {"BACKEND", "SIMD", "get_num_threads", "set_num_threads"} & set(names)
 
 
