@@ -1,13 +1,13 @@
 """docs/matlab.csv, the "Coming from MATLAB" table: one row per public name, and every mvt call
 in it runs (on the small sample inputs set up here, headless: matplotlib's Agg backend, a video
-file for the camera, a local HTTP server for the web camera, `true` as the image viewer)."""
+file for the camera, a local HTTP server for the web camera, a Python that exits at once as the
+image viewer)."""
 
 from __future__ import annotations
 
 import csv
 import http.server
 import io
-import shutil
 import sys
 import threading
 from pathlib import Path
@@ -119,7 +119,7 @@ def setup(tmp_path_factory):
         "tmp": str(tmp), "pgm": str(pgm), "ppm": str(ppm), "bad_pgm": str(bad_pgm),
         "y4m": str(y4m), "video": str(video), "frame": frame,
         "url": f"http://127.0.0.1:{server.server_address[1]}/image.jpg",
-        "viewer": shutil.which("true") or "true",
+        "viewer": [sys.executable, "-c", "pass"],  # a viewer that exits at once
         "identity_filter": [sys.executable, "-c",
                             "import sys; sys.stdout.buffer.write(sys.stdin.buffer.read())"],
     }
@@ -130,8 +130,6 @@ def setup(tmp_path_factory):
 
 @pytest.mark.parametrize("row", ROWS, ids=lambda r: r["manual_name"])
 def test_mvt_call_runs(row, setup):
-    if row["manual_name"] == "xv" and shutil.which("true") is None:
-        pytest.skip("no 'true' program to stand in for the viewer")
     ns = dict(setup)
     with mvt.yuvopen(ns["y4m"]) as stream:
         ns["stream"] = stream
