@@ -299,10 +299,12 @@ def write_report(rows: list[Row], directory: Path = DEFAULT_REPORT_DIR,
         worst = (f"{float(f['worst']['max_error']):.3g} / {f['worst']['tolerance']:.3g}"
                  if f["worst"] else "")
         note = f["no_equivalent"] or ("" if f["covered"] else "NOT COVERED")
+        tested = "".join(f" <code>{html.escape(t)}</code>" for t in f["tests"])
+        tested = f"<br><small>tested by{tested}</small>" if tested else ""
         per_function.append(
             f"<tr class='{cls}'><td>{html.escape(f['function'])}</td>"
             f"<td>{html.escape(f['chapter'])}</td><td>{f['comparisons']}</td><td>{worst}</td>"
-            f"<td>{len(f['intended_differences'])}</td><td>{html.escape(note)}</td></tr>")
+            f"<td>{len(f['intended_differences'])}</td><td>{html.escape(note)}{tested}</td></tr>")
     n_none = sum(1 for f in functions if f["no_equivalent"] and not f["comparisons"])
     page = f"""<!doctype html>
 <html><head><meta charset="utf-8"><title>mvt validation report</title>
