@@ -56,7 +56,7 @@ def test_python_m_mvt_validation_writes_its_report_where_asked(tmp_path):
     out = subprocess.run([sys.executable, "-m", "mvt.validation", "-k", "kernels.", "-o", "rep"],
                          cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stdout + out.stderr
-    assert re.search(r"^\d+ passed, 0 failed: report in rep/index.html$", out.stdout, re.M), (
+    assert re.search(r"^\d+ passed, 0 failed: report in rep/index.html \(", out.stdout, re.M), (
         out.stdout)
     summary = json.loads((tmp_path / "rep" / "summary.json").read_text())
     assert summary and all(row["passed"] and row["function"] for row in summary)
