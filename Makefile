@@ -42,7 +42,7 @@ validate: $(VENV)/.dev
 
 bench: $(VENV)/.dev
 	$(BIN)/python -m pytest benchmarks --benchmark-only --benchmark-columns=median,iqr,rounds \
-		--benchmark-sort=name -p no:randomly $(PYTEST_ARGS)
+		--benchmark-sort=name -p no:randomly --bench-json=benchmarks/results.json $(PYTEST_ARGS)
 
 fuzz: $(VENV)/.dev
 	MVT_FUZZ_EXAMPLES=200000 $(BIN)/python -m pytest tests -m fuzz $(PYTEST_ARGS)
@@ -52,3 +52,11 @@ lint: $(VENV)/.dev
 
 clean:
 	rm -rf build validation/report .pytest_cache .benchmarks
+
+# Benchmark comparison (issue 27): a new run into .benchmarks/new.json, compared group by group
+# with the committed benchmarks/results.json (benchmarks/results.py says what is a regression).
+.PHONY: bench-compare
+bench-compare: $(VENV)/.dev
+	$(BIN)/python -m pytest benchmarks --benchmark-only --benchmark-columns=median,iqr,rounds \
+		--benchmark-sort=name -p no:randomly --bench-json=.benchmarks/new.json $(PYTEST_ARGS)
+	$(BIN)/python -m benchmarks.results compare benchmarks/results.json .benchmarks/new.json

@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 import mvt
+from benchmarks.common import bench_rounds
 
 
 def _cv2_harris(im32):
@@ -43,25 +44,10 @@ def image(request, camera512, camera2048):
     return camera512 if request.param == 512 else camera2048
 
 
-def _run(benchmark, group, lib, f, args, rounds, warmup_rounds=1):
+def _run(benchmark, group, lib, f, args, rounds, warmup_rounds=1, image=None):
     """bench() with a fixed number of rounds: few, so that the 2048 runs stay short, or many
     (with warm-up) for calls of well under a millisecond, whose first rounds time cold caches."""
-    benchmark.group = group
-    benchmark.extra_info["lib"] = lib
-    prev = None
-    if lib == "cv2-1t":
-        import cv2
-
-        prev = cv2.getNumThreads()
-        cv2.setNumThreads(1)
-    try:
-        return benchmark.pedantic(f, args=args, rounds=rounds, iterations=1,
-                                  warmup_rounds=warmup_rounds)
-    finally:
-        if prev is not None:
-            import cv2
-
-            cv2.setNumThreads(prev)
+    return bench_rounds(benchmark, group, lib, f, args, rounds, warmup_rounds, image)
 
 
 @pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "skimage"])
@@ -103,8 +89,17 @@ def test_ihough(benchmark, image, edges, lib):
     _run(benchmark, group, lib, f, args, rounds)
 
 
-@pytest.mark.parametrize("w2,search", [(7, 7), (15, 32), (20, 60)], ids=lambda v: str(v))
-@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "skimage"])
+def _cv2_match_conv(r, t):
+    # like for like: mvt's scores are float64 and it returns the best offset too
+    import cv2
+
+    s = cv2.matchTemplate(r, t, cv2.TM_CCOEFF_NORMED).astype(np.float64)
+    return s, cv2.minMaxLoc(s)
+
+
+@pytest.mark.parametrize("w2,search", [(7, 7), (15, 32), (15, 40), (20, 60)],
+                         ids=lambda v: str(v))
+@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "cv2-1t+conv", "skimage"])
 def test_imatch(benchmark, camera512, lib, w2, search):
     im = camera512
     x = y = 250
@@ -113,6 +108,8 @@ def test_imatch(benchmark, camera512, lib, w2, search):
     tmpl = im[y - w2:y + w2 + 1, x - w2:x + w2 + 1]
     if lib == "mvt":
         f, args = mvt.imatch, (im, im, x, y, w2, search)
+    elif lib == "cv2-1t+conv":
+        f, args = _cv2_match_conv, (region.astype(np.float32), tmpl.astype(np.float32))
     elif lib.startswith("cv2"):
         import cv2
 
@@ -123,4 +120,5 @@ def test_imatch(benchmark, camera512, lib, w2, search):
 
         f, args = match_template, (region.astype(float), tmpl.astype(float))
     # imatch is called once per feature, many times in a row: steady state, as in that loop
-    _run(benchmark, group, lib, f, args, 1000, warmup_rounds=50)
+    # the floor: a copy of the search region (what is read), for every library
+    _run(benchmark, group, lib, f, args, 1000, warmup_rounds=50, image=region)

@@ -2,7 +2,13 @@
 
 Every group runs the same input through each library with matched parameters (the same Gaussian
 kernel half-width ``ceil(2 sigma)``, zero or matched borders). OpenCV returns uint8 for uint8
-input where mvt returns float64 (CONVENTIONS 3), which is part of what is compared.
+input where mvt returns float64 (CONVENTIONS 3): lib ``"cv2-1t+conv"`` is OpenCV on one thread
+followed by the conversion to float64, the like-for-like time (benchmarks/results.py), beside
+the raw ``"cv2-1t"``.
+
+OpenCV equivalents (benchmarks/results.py, OPENCV_EQUIVALENTS): ismooth (GaussianBlur), isobel
+(Sobel + magnitude), ilaplace (Laplacian), icanny (GaussianBlur + Canny), ipyramid (pyrDown),
+inormhist (equalizeHist), imono (cvtColor). istretch and igamma: scikit-image only.
 """
 
 from __future__ import annotations
@@ -15,7 +21,7 @@ import pytest
 from scipy import ndimage
 
 import mvt
-from benchmarks.common import bench
+from benchmarks.common import bench, to_float64
 
 SIGMA = 2.0
 W = math.ceil(2 * SIGMA)          # kgauss half-width
@@ -37,11 +43,19 @@ def image_u8(request, camera512, camera2048):
 LIBS = ["mvt", "cv2", "cv2-1t", "scipy", "skimage"]
 # ismooth, ipyramid and icanny run on several threads (mvt.set_num_threads): also timed on one
 LIBS_THREADED = ["mvt", "mvt-1t", *LIBS[1:]]
+CONV = "cv2-1t+conv"   # OpenCV on one thread, its result converted to float64 (like for like)
+
+
+def _conv_only_for_uint8(lib, im):
+    if lib == CONV and im.dtype != np.uint8:
+        pytest.skip("OpenCV already returns float64 for float64 input")
 
 
 def _ismooth_impl(lib):
     if lib.startswith("mvt"):
         return lambda im: mvt.ismooth(im, SIGMA)
+    if lib == CONV:
+        return to_float64(_ismooth_impl("cv2-1t"))
     if lib in ("cv2", "cv2-1t"):
         return lambda im: cv2.GaussianBlur(im, (2 * W + 1, 2 * W + 1), SIGMA,
                                            borderType=cv2.BORDER_CONSTANT)
@@ -54,9 +68,10 @@ def _ismooth_impl(lib):
                                preserve_range=True)
 
 
-@pytest.mark.parametrize("lib", LIBS_THREADED)
+@pytest.mark.parametrize("lib", [*LIBS_THREADED, CONV])
 def test_ismooth(benchmark, image, lib):
     name, im = image
+    _conv_only_for_uint8(lib, im)
     bench(benchmark, f"ismooth sigma=2 {name}", lib, _ismooth_impl(lib), im)
 
 
@@ -99,7 +114,7 @@ def test_ilaplace(benchmark, image, lib):
 
 
 # ---------------------------------------------------------------- icanny
-@pytest.mark.parametrize("lib", LIBS_THREADED[:4] + ["skimage"])
+@pytest.mark.parametrize("lib", [*LIBS_THREADED[:4], CONV, "skimage"])
 def test_icanny(benchmark, image_u8, lib):
     name, im = image_u8
     if lib.startswith("mvt"):
@@ -113,6 +128,8 @@ def test_icanny(benchmark, image_u8, lib):
     else:
         def f(x):   # cv2.Canny has no smoothing of its own: blur first, as icanny does
             return cv2.Canny(cv2.GaussianBlur(x, (7, 7), 1.0), 40, 200, L2gradient=True)
+        if lib == CONV:
+            f = to_float64(f)
     bench(benchmark, f"icanny sigma=1 {name}", lib, f, im)
 
 
@@ -124,6 +141,11 @@ def _pyramid_cv2(im):
     while levels[-1].shape[0] > 1 or levels[-1].shape[1] > 1:
         levels.append(cv2.pyrDown(levels[-1]))
     return levels
+
+
+def _pyramid_cv2_conv(im):
+    levels = _pyramid_cv2(im)
+    return levels[:1] + [p.astype(np.float64) for p in levels[1:]]
 
 
 def _pyramid_scipy(im):
@@ -140,22 +162,25 @@ def _pyramid_skimage(im):
     return list(pyramid_gaussian(im, sigma=1.0, preserve_range=True))
 
 
-@pytest.mark.parametrize("lib", LIBS_THREADED)
+@pytest.mark.parametrize("lib", [*LIBS_THREADED, CONV])
 def test_ipyramid(benchmark, image_u8, lib):
     name, im = image_u8
     f = {"mvt": mvt.ipyramid, "mvt-1t": mvt.ipyramid, "cv2": _pyramid_cv2, "cv2-1t": _pyramid_cv2,
+         CONV: _pyramid_cv2_conv,
          "scipy": _pyramid_scipy, "skimage": _pyramid_skimage}[lib]
     bench(benchmark, f"ipyramid to 1x1 {name}", lib, f, im)
 
 
 # ---------------------------------------------------------------- monadic
-@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "skimage"])
+@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", CONV, "skimage"])
 def test_inormhist(benchmark, image_u8, lib):
     name, im = image_u8
     if lib == "skimage":
         from skimage.exposure import equalize_hist
 
         f = equalize_hist
+    elif lib == CONV:
+        f = to_float64(cv2.equalizeHist)
     else:
         f = mvt.inormhist if lib == "mvt" else cv2.equalizeHist
     bench(benchmark, f"inormhist {name}", lib, f, im)
@@ -175,7 +200,7 @@ def _cv2_rgb(im):
     return im.astype(np.float32) if im.dtype == np.float64 else im
 
 
-@pytest.mark.parametrize("lib", ["mvt", "mvt-1t", "cv2", "cv2-1t", "skimage"])
+@pytest.mark.parametrize("lib", ["mvt", "mvt-1t", "cv2", "cv2-1t", CONV, "skimage"])
 def test_imono(benchmark, rgb, lib):
     name, im = rgb
     if lib == "skimage":
@@ -189,6 +214,8 @@ def test_imono(benchmark, rgb, lib):
 
         def f(x):
             return cv2.cvtColor(x, cv2.COLOR_RGB2GRAY)
+        if lib == CONV:
+            f = to_float64(f)
     bench(benchmark, f"imono {name} rgb", lib, f, im)
 
 

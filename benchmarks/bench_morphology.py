@@ -58,6 +58,26 @@ def test_imorph_min(benchmark, images, dtype, sename, lib):
 
 
 @pytest.mark.parametrize("lib", LIBS_THREADED)
+@pytest.mark.parametrize("dtype", ["uint8", "float64"])
+def test_imorph_max(benchmark, images, dtype, lib):
+    im = images[dtype]
+    fp = SQUARE > 0
+    group = f"imorph max 5x5 2048 {dtype}"
+    if lib.startswith("mvt"):
+        bench(benchmark, group, lib, mvt.imorph, im, SQUARE, "max")
+    elif lib.startswith("cv2"):
+        cv2 = _cv2(lib)
+        bench(benchmark, group, lib, cv2.dilate, im, fp.astype(np.uint8),
+              borderType=cv2.BORDER_REPLICATE)
+    elif lib == "scipy":
+        bench(benchmark, group, lib, ndi.grey_dilation, im, footprint=fp, mode="nearest")
+    else:
+        import skimage.morphology
+
+        bench(benchmark, group, lib, skimage.morphology.dilation, im, fp)
+
+
+@pytest.mark.parametrize("lib", LIBS_THREADED)
 @pytest.mark.parametrize("sename", list(SES))
 def test_iopen(benchmark, images, sename, lib):
     im, se = images["uint8"], SES[sename]
@@ -84,6 +104,16 @@ def test_irank_median_uint8(benchmark, images, sename, lib):
     fp = se > 0
     n = int(fp.sum())
     group = f"irank median {sename} 2048 uint8"
+    _irank_median(benchmark, group, im, se, sename, fp, n, lib)
+
+
+@pytest.mark.parametrize("lib", LIBS_MORPH)
+def test_irank_median_uint8_512(benchmark, camera512, lib):
+    fp = SQUARE > 0
+    _irank_median(benchmark, "irank median 5x5 512 uint8", camera512, SQUARE, "5x5", fp, 25, lib)
+
+
+def _irank_median(benchmark, group, im, se, sename, fp, n, lib):
     if lib == "mvt":
         bench(benchmark, group, lib, mvt.irank, im, (n + 1) // 2, se)
     elif lib.startswith("cv2"):
@@ -116,12 +146,24 @@ def _box_var(im, size):
     return (m2 - m * m) * n / (n - 1)
 
 
-@pytest.mark.parametrize("lib", ["mvt", "scipy"])
+def _box_var_cv2(im, size):
+    """The same formula with OpenCV's box filters (float64 throughout)."""
+    import cv2
+
+    n = size * size
+    m = cv2.boxFilter(im, -1, (size, size), borderType=cv2.BORDER_REPLICATE)
+    m2 = cv2.sqrBoxFilter(im, -1, (size, size), borderType=cv2.BORDER_REPLICATE)
+    return (m2 - m * m) * (n / (n - 1))
+
+
+@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", "scipy"])
 def test_ivar(benchmark, images, lib):
     im = images["float64"]
     group = "ivar var 5x5 2048 float64"
     if lib == "mvt":
         bench(benchmark, group, lib, mvt.ivar, im, SQUARE, "var")
+    elif lib.startswith("cv2"):
+        bench(benchmark, group, lib, _box_var_cv2, im, 5)
     else:
         bench(benchmark, group, lib, _box_var, im, 5)
 

@@ -4,6 +4,15 @@ Inputs: the 2048x2048 camera picture thresholded (binary, thousands of regions: 
 breaks the edges into many small regions) and quantised to 3 levels. mvt labels every region,
 background included, and computes which region encloses which (``parents``); OpenCV and SciPy
 label the non-zero pixels only, so they do a little less.
+
+k-means: every library starts from mvt's initial centres (its default: spread over the grey
+range, or farthest-point seeding for colour) and runs the number of iterations mvt took to
+converge (OpenCV: one attempt from the labels of those centres, KMEANS_USE_INITIAL_LABELS, on
+float32 data, which is all it takes; SciPy: kmeans2 with minit="matrix"). Groups: a smooth
+random float64 grey image, the uint8 camera picture, and a random-smooth colour image.
+
+OpenCV equivalents (benchmarks/results.py, OPENCV_EQUIVALENTS): ilabel of a binary image
+(connectedComponents), iblobs (connectedComponentsWithStats), kmeans (cv2.kmeans).
 """
 
 from __future__ import annotations
@@ -12,7 +21,7 @@ import numpy as np
 import pytest
 
 import mvt
-from benchmarks.common import bench
+from benchmarks.common import bench, bench_rounds
 
 cv2 = pytest.importorskip("cv2")
 ndimage = pytest.importorskip("scipy.ndimage")
@@ -31,9 +40,7 @@ def levels2048(camera2048):
 
 def slow(benchmark, group, lib, func, *args, rounds=3):
     """Few rounds, for references that take seconds."""
-    benchmark.group = group
-    benchmark.extra_info["lib"] = lib
-    return benchmark.pedantic(func, args=args, rounds=rounds, iterations=1)
+    return bench_rounds(benchmark, group, lib, func, args, rounds)
 
 
 # --- ilabel ----------------------------------------------------------------------------------
@@ -108,22 +115,68 @@ def test_iblobs_skimage(benchmark, binary2048):
 
 # --- kmeans ----------------------------------------------------------------------------------
 
-G4 = "kmeans 2048 uint8 k=4"
+def _smooth(rng, shape, sigma=8.0):
+    """A smooth random image in 0..255: white noise blurred, stretched."""
+    noise = rng.standard_normal(shape)
+    sm = ndimage.gaussian_filter(noise, (sigma, sigma, 0)[:len(shape)])
+    sm -= sm.min()
+    return sm * (255 / sm.max())
 
 
-def test_kmeans_mvt(benchmark, camera2048):
-    bench(benchmark, G4, "mvt", mvt.kmeans, camera2048, 4)
+@pytest.fixture(scope="session")
+def kmeans_data(camera2048):
+    """name -> (mvt's input, float (M, d) samples, mvt's initial centres, mvt's iterations)."""
+    rng = np.random.default_rng(27)
+    inputs = {"grey 2048 float64": _smooth(rng, (2048, 2048)),
+              "grey 2048 uint8": camera2048,
+              "colour 1024 float64": _smooth(rng, (1024, 1024, 3))}
+    out = {}
+    for name, x in inputs.items():
+        its: list[int] = []
+        mvt.kmeans(x, 4, progress=lambda it, changed, its=its: its.append(it))
+        data = x.reshape(-1, x.shape[2] if x.ndim == 3 else 1).astype(np.float64)
+        # mvt's initial centres: its default, written out (kmeans' documentation)
+        if x.ndim == 2:
+            start = np.linspace(float(x.min()), float(x.max()), 4)[:, None]
+        else:
+            d2 = ((data - data.mean(axis=0)) ** 2).sum(axis=1)
+            cs = [data[np.argmin(d2)]]
+            near = ((data - cs[0]) ** 2).sum(axis=1)
+            for _ in range(3):
+                cs.append(data[np.argmax(near)])
+                near = np.minimum(near, ((data - cs[-1]) ** 2).sum(axis=1))
+            start = np.array(cs)
+        out[name] = (x, data, start, len(its))
+    return out
 
 
-def test_kmeans_cv2(benchmark, camera2048):
-    data = camera2048.reshape(-1, 1).astype(np.float32)
-    crit = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 100, 1e-3)
-    slow(benchmark, G4, "cv2", cv2.kmeans, data, 4, None, crit, 1, cv2.KMEANS_PP_CENTERS)
+KM = ["grey 2048 float64", "grey 2048 uint8", "colour 1024 float64"]
 
 
-def test_kmeans_scipy(benchmark, camera2048):
-    from scipy.cluster.vq import kmeans2
+def _labels0(data, start):
+    d2 = ((data[:, None, :] - start[None, :, :]) ** 2).sum(axis=2)
+    return np.argmin(d2, axis=1).astype(np.int32)[:, None]
 
-    data = camera2048.reshape(-1, 1).astype(np.float64)
-    start = np.linspace(data.min(), data.max(), 4)[:, None]
-    slow(benchmark, G4, "scipy", kmeans2, data, start, 30, 1e-5, "matrix", rounds=2)
+
+@pytest.mark.parametrize("lib", ["mvt", "cv2-1t", "scipy"])
+@pytest.mark.parametrize("which", KM)
+def test_kmeans(benchmark, kmeans_data, which, lib):
+    x, data, start, iters = kmeans_data[which]
+    group = f"kmeans {which} k=4"
+    benchmark.extra_info["iterations"] = iters
+    if lib == "mvt":
+        bench_rounds(benchmark, group, lib, lambda im: mvt.kmeans(im, 4, start[:, 0] if
+                     x.ndim == 2 else start), (x,), 5, 1)
+    elif lib == "cv2-1t":
+        d32 = data.astype(np.float32)
+        lab = _labels0(data, start)
+        crit = (cv2.TERM_CRITERIA_MAX_ITER, iters, 0)
+
+        def run(d):  # bestLabels is overwritten: start every round from the initial labels
+            return cv2.kmeans(d, 4, lab.copy(), crit, 1, cv2.KMEANS_USE_INITIAL_LABELS)
+        bench_rounds(benchmark, group, lib, run, (d32,), 5, 1, image=x)
+    else:
+        from scipy.cluster.vq import kmeans2
+
+        bench_rounds(benchmark, group, lib, kmeans2, (data, start, iters, 1e-5, "matrix"), 3,
+                     image=x)

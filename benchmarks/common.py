@@ -1,13 +1,21 @@
-"""Helpers for the benchmark files (see benchmarks/conftest.py)."""
+"""Helpers for the benchmark files (see benchmarks/conftest.py and benchmarks/results.py)."""
 
 from __future__ import annotations
 
-__all__ = ["bench"]
+import re
+import time
+from functools import cache
+
+import numpy as np
+
+__all__ = ["bench", "bench_rounds", "to_float64"]
+
+_DTYPES = ("uint8", "uint16", "float32", "float64", "binary", "float")
 
 
 def _one_thread(lib: str):
-    """For ``"mvt-1t"`` / ``"cv2-1t"``: a function that sets that library to one thread and
-    returns one that restores it; None for every other ``lib``."""
+    """For ``"mvt-1t"`` / ``"cv2-1t"`` (and ``"cv2-1t+conv"``): a function that sets that
+    library to one thread and returns one that restores it; None for every other ``lib``."""
     if lib == "mvt-1t":
         import mvt
 
@@ -15,7 +23,7 @@ def _one_thread(lib: str):
             previous = mvt.set_num_threads(1)
             return lambda: mvt.set_num_threads(previous)
         return single
-    if lib == "cv2-1t":
+    if lib.startswith("cv2-1t"):
         import cv2
 
         def single():
@@ -26,15 +34,90 @@ def _one_thread(lib: str):
     return None
 
 
-def bench(benchmark, group: str, lib: str, func, *args, **kwargs):
-    """Benchmark ``func(*args, **kwargs)`` as implementation ``lib`` of comparison ``group``."""
+@cache
+def copy_time(shape: tuple[int, ...], dtype: str) -> float:
+    """Median time of ``np.copy`` of an array of ``shape`` and ``dtype`` into fresh memory (as a
+    result is): the floor of an operation that reads that image and writes one like it."""
+    a = np.ones(shape, dtype)
+    number = max(1, int(4e6 // max(a.nbytes, 1)))  # ~4 MB per timing, one copy of a large one
+    np.copy(a)
+    times = []
+    for _ in range(9):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            np.copy(a)
+        times.append((time.perf_counter() - t0) / number)
+    return float(np.median(times))
+
+
+def _first_array(args, kwargs):
+    for v in (*args, *kwargs.values()):
+        if isinstance(v, np.ndarray) and v.size:
+            return v
+    return None
+
+
+def _describe(benchmark, group: str, lib: str, args, kwargs, image=None):
     benchmark.group = group
     benchmark.extra_info["lib"] = lib
+    im = image if image is not None else _first_array(args, kwargs)
+    words = group.split()
+    benchmark.extra_info["operation"] = words[0]
+    size = next((int(m.group(1)) for w in words[1:] if (m := re.fullmatch(r"(\d{3,5})(x\d+)*",
+                                                                          w))), None)
+    dtype = next((w for w in words if w in _DTYPES), None)
+    if im is not None:
+        benchmark.extra_info["copy_s"] = copy_time(im.shape, im.dtype.str)
+        size = size if size is not None else int(im.shape[0])
+        dtype = dtype if dtype is not None else str(im.dtype)
+    benchmark.extra_info["size"] = size
+    benchmark.extra_info["dtype"] = dtype
+
+
+def _note_result(benchmark, lib: str, result):
+    if lib.startswith("mvt"):
+        r = result[0] if isinstance(result, tuple) and result else result
+        if isinstance(r, np.ndarray) and r.size:
+            benchmark.extra_info["result_copy_s"] = copy_time(r.shape, r.dtype.str)
+
+
+def bench(benchmark, group: str, lib: str, func, *args, **kwargs):
+    """Benchmark ``func(*args, **kwargs)`` as implementation ``lib`` of comparison ``group``.
+
+    The first array argument is the image whose memory copy is the floor (results.py)."""
+    _describe(benchmark, group, lib, args, kwargs)
     single = _one_thread(lib)
-    if single is None:
-        return benchmark(func, *args, **kwargs)
-    restore = single()
+    restore = single() if single is not None else None
     try:
-        return benchmark(func, *args, **kwargs)
+        result = benchmark(func, *args, **kwargs)
     finally:
-        restore()
+        if restore is not None:
+            restore()
+    _note_result(benchmark, lib, result)
+    return result
+
+
+def bench_rounds(benchmark, group: str, lib: str, func, args, rounds: int,
+                 warmup_rounds: int = 0, image=None):
+    """:func:`bench` with a fixed number of rounds (``benchmark.pedantic``): few for calls of
+    seconds, many with warm-up for calls of microseconds. ``image``: the floor's image, when it
+    is not the first array argument."""
+    _describe(benchmark, group, lib, args, {}, image)
+    single = _one_thread(lib)
+    restore = single() if single is not None else None
+    try:
+        result = benchmark.pedantic(func, args=args, rounds=rounds, iterations=1,
+                                    warmup_rounds=warmup_rounds)
+    finally:
+        if restore is not None:
+            restore()
+    _note_result(benchmark, lib, result)
+    return result
+
+
+def to_float64(f):
+    """``f`` followed by the conversion of its result to float64: OpenCV's time like for like
+    where mvt returns float64 and OpenCV uint8 or float32 (lib ``"cv2-1t+conv"``)."""
+    def g(*args, **kwargs):
+        return np.asarray(f(*args, **kwargs), dtype=np.float64)
+    return g

@@ -11,23 +11,27 @@ names its implementation in ``benchmark.extra_info["lib"]``: ``"mvt"``, ``"mvt-1
     def test_ismooth_mvt(benchmark, camera512):
         bench(benchmark, "ismooth 512 uint8", "mvt", mvt.ismooth, camera512, 2)
 
-After the run a table of ratios ``median(mvt) / median(other)`` is printed per group (below 1.0:
-mvt is faster; ``mvt-1t`` is compared with the single-threaded others too) and written to
-``.benchmarks/ratios.json``. The machines are shared and noisy: quote the medians and ratios of
-one run.
+After the run a table per group is printed (the ratios of ``benchmarks/results.py``: mvt on
+one thread against single-threaded OpenCV like for like and the best of SciPy/scikit-image, the
+default thread count against one thread, the time as a multiple of a memory copy of the image)
+and the summary is written as JSON: to ``--bench-json PATH`` (``make bench``:
+benchmarks/results.json, ``make bench-compare``: .benchmarks/new.json), by default to
+``.benchmarks/results.json`` so that a partial run by hand does not replace the committed file.
+The machines are shared and noisy: quote the medians and ratios of one run.
 """
 
 from __future__ import annotations
 
-import json
-from collections import defaultdict
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-# the implementations that use one thread (what "mvt-1t" is compared with)
-_SINGLE_THREADED = ("cv2-1t", "scipy", "skimage")
+
+def pytest_addoption(parser):
+    parser.addoption("--bench-json", default=None,
+                     help="where to write the benchmark summary (default .benchmarks/results.json)")
 
 
 @pytest.fixture(scope="session")
@@ -52,32 +56,56 @@ def camera2048(camera512):
     return np.clip(big, 0, 255).astype(np.uint8)
 
 
+def _meta(root: Path) -> dict:
+    import platform
+    import subprocess
+    from datetime import datetime, timezone
+
+    import mvt
+
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True,
+                                text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=root, capture_output=True, text=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        commit, dirty = "unknown", ""
+    mem = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2 ** 30
+    return {"date": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "commit": commit, "cpu": cpu,
+            "machine": f"{os.cpu_count()} cores, {mem:.0f} GiB, {platform.system()}",
+            "simd": mvt._kernels.SIMD, "python": platform.python_version(),
+            "dirty": bool(dirty), "backend": mvt.BACKEND,
+            "threads": mvt.get_num_threads(), "load_average": list(os.getloadavg())}
+
+
 def pytest_terminal_summary(terminalreporter, exitstatus, config):
     session = getattr(config, "_benchmarksession", None)
     if session is None or not session.benchmarks:
         return
-    medians: dict[str, dict[str, float]] = defaultdict(dict)
+    from benchmarks.results import format_table, summarise, write_results
+
+    records = []
     for b in session.benchmarks:
-        lib = b.extra_info.get("lib")
-        if lib and b.stats is not None:
-            medians[b.group][lib] = b.stats.median
-    rows = []
-    for group in sorted(medians):
-        libs = medians[group]
-        pairs = [("mvt", lib) for lib in sorted(libs) if lib != "mvt" and "mvt" in libs]
-        if "mvt-1t" in libs:
-            pairs += [("mvt-1t", lib) for lib in sorted(libs) if lib in _SINGLE_THREADED]
-        for ours, lib in pairs:
-            rows.append({"group": group, "mvt": ours, "other": lib, "mvt_median_s": libs[ours],
-                         "other_median_s": libs[lib], "ratio": libs[ours] / libs[lib]})
-    if not rows:
+        info = b.extra_info
+        if info.get("lib") and b.stats is not None:
+            records.append({**info, "group": b.group, "median_s": b.stats.median})
+    groups = summarise(records)
+    if not groups:
         return
     tr = terminalreporter
-    tr.section("mvt / other: ratio of medians (< 1 means mvt is faster)")
-    for r in rows:
-        tr.write_line(f"{r['group']:<34} {r['mvt']:>6} vs {r['other']:<8} "
-                      f"mvt {r['mvt_median_s'] * 1e3:9.3f} ms"
-                      f"  other {r['other_median_s'] * 1e3:9.3f} ms  ratio {r['ratio']:6.2f}")
-    out = Path(config.rootpath) / ".benchmarks" / "ratios.json"
-    out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps(rows, indent=1) + "\n")
+    tr.section("mvt against OpenCV (one thread), SciPy/scikit-image and its floor")
+    for line in format_table(groups).splitlines():
+        tr.write_line(line)
+    root = Path(config.rootpath)
+    out = config.getoption("--bench-json") or root / ".benchmarks" / "results.json"
+    write_results(out, groups, _meta(root))
+    tr.write_line(f"written: {out}")
