@@ -18,6 +18,7 @@ kernels = [
   '_label',
   '_regions',
   '_moments',
+  '_kmeans',  # issue 27: k-means' Lloyd step
 ]
 
 # The kernels whose loops gain from wider vectors are also compiled with AVX2 on x86-64, as

@@ -93,6 +93,10 @@ _WEIGHTS = {
 # the time of the mono kernel per output pixel of uint8 RGB, in ns, for run_bands (measured
 # here on one thread at 2048x2048: 0.67 into an output written before, 1.4 into a fresh one)
 _MONO_NS = 0.9
+# inormhist's kernels per pixel of uint8, in ns, for run_bands (measured here at 2048x2048, one
+# thread: level_counts ~0.25, apply_lut into a fresh float64 image ~0.9)
+_COUNT_NS = 0.25
+_LUT_NS = 0.9
 
 
 def imono(rgb: Any, *, method: str = "rec601", out: np.ndarray | None = None) -> np.ndarray:
@@ -234,11 +238,21 @@ def inormhist(im: Any) -> np.ndarray:
     im = check_image(im, "inormhist", ndim=(2,))
     if im.dtype.kind in "ub" and im.dtype.itemsize <= 2:
         # integer levels: a direct histogram, then a look-up table (mvt/_kernels/_mono.py)
-        from .._kernels import load
+        from .._kernels import load, run_bands
 
         kern = load("_mono")
         levels = np.ascontiguousarray(im.view(np.uint8) if im.dtype.kind == "b" else im)
-        counts = kern.level_counts(levels, 256 if levels.dtype == np.uint8 else 65536)
+        nbins = 256 if levels.dtype == np.uint8 else 65536
+        # the histogram by bands of rows, added: integer counts, the same whatever the bands
+        parts: dict[int, np.ndarray] = {}
+
+        def count(y0: int, y1: int) -> None:
+            parts[y0] = kern.level_counts(levels[y0:y1], nbins)
+
+        run_bands(count, *levels.shape, _COUNT_NS)
+        counts = parts.pop(0)
+        for p in parts.values():
+            counts = counts + p
         cdf = np.cumsum(counts)
         cdf_min = cdf[counts > 0][0]
         denom = cdf[-1] - cdf_min
@@ -246,7 +260,8 @@ def inormhist(im: Any) -> np.ndarray:
             return np.zeros(im.shape)
         lut = (cdf - cdf_min) * (255.0 / denom)
         out = new_image(im.shape)
-        kern.apply_lut(levels, lut, out)
+        run_bands(lambda y0, y1: kern.apply_lut(levels[y0:y1], lut, out[y0:y1]), *out.shape,
+                  _LUT_NS)
         return out
     x = np.asarray(im, dtype=np.float64)
     if np.any(np.isinf(x)):

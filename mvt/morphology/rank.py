@@ -33,6 +33,10 @@ __all__ = ["irank"]
 # The largest rectangle given to the selection network: the 5x5 median takes ~10x less time
 # than the sliding histogram, but networks grow as (n m) log^2(n m), the histogram only as n.
 _NETWORK_MAX = 5
+# select_net's time per output pixel and instruction of the program for one byte per sample, in
+# ns, for run_bands (measured here, 2048x2048 uint8, the 5x5 median's 98 instructions: ~16 ms of
+# thread time on one thread)
+_NET_NS_PER_INSTRUCTION = 0.04
 
 
 def uses_network(se: SE, edge: str) -> bool:
@@ -44,7 +48,7 @@ def uses_network(se: SE, edge: str) -> bool:
 def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str | None,
                 func: str) -> np.ndarray:
     """The order-th smallest value (1-based) over the window of one 2-D plane."""
-    from .._kernels import load
+    from .._kernels import load, run_bands
 
     k = load("_rank", backend)
     hout, wout = out_shape(plane.shape, se, edge, func)
@@ -62,8 +66,15 @@ def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str |
         # faster than ranking doubles: four times the bytes per pass)
         prog, nrows, top = program(*se.shape, order - 1)
         out = np.empty((hout, wout), work.dtype)
-        k.select_net(np.ascontiguousarray(work), *pad_maps(work.shape, se, edge), prog, nrows,
-                     top, out)
+        work = np.ascontiguousarray(work)
+        rowmap, left, right = pad_maps(work.shape, se, edge)
+        n = se.shape[0]
+        # by bands of output rows: a band's padded rows are rowmap[y0 : y1 + n - 1], and every
+        # output value is computed as for the whole image (the result does not depend on the
+        # thread count)
+        run_bands(lambda y0, y1: k.select_net(work, rowmap[y0:y1 + n - 1], left, right, prog,
+                                              nrows, top, out[y0:y1]),
+                  hout, wout, _NET_NS_PER_INSTRUCTION * len(prog) * work.dtype.itemsize)
     else:
         out = _histogram_rank(k, work, se, order, edge, nbins, hout, wout)
         if out is None:

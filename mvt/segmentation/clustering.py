@@ -58,6 +58,10 @@ def _assign(data: np.ndarray, centres: np.ndarray) -> np.ndarray:
 def _lloyd(data: np.ndarray, weights: np.ndarray | None, centres: np.ndarray, max_iter: int,
            progress: Callable[[int, int], Any] | None) -> tuple[np.ndarray, np.ndarray]:
     """Lloyd iterations on ``data`` (M, d) with optional sample weights (counts)."""
+    from .._kernels import BACKEND, load
+
+    if BACKEND != "python":
+        return _lloyd_kernel(load("_kmeans"), data, weights, centres, max_iter, progress)
     n, d = centres.shape
     w = np.ones(data.shape[0]) if weights is None else weights
     labels = _assign(data, centres)
@@ -82,6 +86,39 @@ def _lloyd(data: np.ndarray, weights: np.ndarray | None, centres: np.ndarray, ma
         centres, labels = new, new_labels
     log.warning("kmeans: no convergence after %d iterations", max_iter)
     return centres, labels
+
+
+def _lloyd_kernel(k: Any, data: np.ndarray, weights: np.ndarray | None, centres: np.ndarray,
+                  max_iter: int, progress: Callable[[int, int], Any] | None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_lloyd` with the compiled step ``_kmeans.assign``: one pass over the data per
+    iteration instead of several over k-times-larger arrays (at 2048x2048 float64 grey, k = 4:
+    see the kernel), the same labels and centres bit for bit (the kernel says why)."""
+    n, d = centres.shape
+    data = np.ascontiguousarray(data, dtype=np.float64)
+    w = np.empty(0) if weights is None else np.ascontiguousarray(weights, dtype=np.float64)
+    labels = np.full(data.shape[0], -1, dtype=np.int64)
+    sums = np.empty((n, d))
+    total = np.empty(n)
+    centres = np.ascontiguousarray(centres, dtype=np.float64)
+    k.assign(data, centres, w, labels, sums, total)
+    t0 = last_log = time.monotonic()
+    for it in range(1, max_iter + 1):
+        new = centres.copy()
+        full = total > 0  # an empty cluster keeps its centre
+        new[full] = sums[full] / total[full][:, np.newaxis]
+        changed = int(k.assign(data, new, w, labels, sums, total))
+        if progress is not None:
+            progress(it, changed)
+        now = time.monotonic()
+        if now - t0 > 2.0 and now - last_log > 1.0:
+            log.info("kmeans: iteration %d, %d samples changed cluster", it, changed)
+            last_log = now
+        if np.array_equal(new, centres) and changed == 0:
+            return new, labels.astype(np.intp, copy=False)
+        centres = new
+    log.warning("kmeans: no convergence after %d iterations", max_iter)
+    return centres, labels.astype(np.intp, copy=False)
 
 
 def kmeans(
