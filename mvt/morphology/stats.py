@@ -80,19 +80,26 @@ def _typical(x: np.ndarray) -> float:
 
 
 def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | None,
-            func: str) -> tuple[np.ndarray | float, np.ndarray, list[np.ndarray]]:
+            func: str, want_mean: bool = True
+            ) -> tuple[np.ndarray | float, np.ndarray, list[np.ndarray]]:
     """(count, mean, [M2, ..., M_order]) over the window of a 2-D plane, all float64
     (``order`` 1: just the count and the mean). ``count`` is a number where every window holds
     all the elements of ``se`` (every edge mode but 'none').
 
     ``Mp`` is the p-th central moment ``sum((v - mean)**p) / count`` (population form).
+    ``want_mean=False`` (ivar): the returned mean is left about the shift ``c`` (one pass over
+    the image less; the moments do not depend on it).
     """
     from .._kernels import load
 
     hout, wout = out_shape(plane.shape, se, edge, func)
     x = as_float(plane)
     c = _typical(x)
-    d = pad(x - c, se, edge, 0.0)
+    if edge == "trim":  # pad may return x itself: not to be changed in place
+        d = pad(x - c, se, edge, 0.0)
+    else:  # padded first, then shifted in place: the same values, one image-sized array less
+        d = pad(x, se, edge, c)
+        d -= c
     count: np.ndarray | float
     if edge == "none":
         valid = valid_padded(plane.shape, se, edge)
@@ -137,7 +144,8 @@ def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | Non
         mean.ravel()[redo] = exact[:, 1]
         for i, mp in enumerate(m):
             mp.ravel()[redo] = exact[:, 2 + i]
-    mean += c
+    if want_mean:
+        mean += c
     return count, mean, m
 
 
@@ -157,13 +165,16 @@ def _ivar(im: Any, se: Any, op: Any, edge: Any = "border", backend: str | None =
     log.debug("%s: %d pixels in mask", func, s.total)
 
     def one(plane: np.ndarray) -> np.ndarray:
-        count, _, m = moments(plane, s, edge, order, backend, func)
+        count, _, m = moments(plane, s, edge, order, backend, func, want_mean=False)
         with np.errstate(divide="ignore", invalid="ignore"):
             if order == 2:
                 out = m[0]
                 out *= count
                 out /= count - 1
-                out[np.broadcast_to(count < 2, out.shape)] = np.nan
+                if isinstance(count, np.ndarray):
+                    out[np.broadcast_to(count < 2, out.shape)] = np.nan
+                elif count < 2:  # a number: every window holds all of the mask
+                    out[...] = np.nan
             elif order == 3:
                 out = m[1] / m[0] ** 1.5
             else:
