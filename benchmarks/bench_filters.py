@@ -172,7 +172,7 @@ def test_ipyramid(benchmark, image_u8, lib):
 
 
 # ---------------------------------------------------------------- monadic
-@pytest.mark.parametrize("lib", ["mvt", "cv2", "cv2-1t", CONV, "skimage"])
+@pytest.mark.parametrize("lib", ["mvt", "mvt-1t", "cv2", "cv2-1t", CONV, "skimage"])
 def test_inormhist(benchmark, image_u8, lib):
     name, im = image_u8
     if lib == "skimage":
@@ -182,7 +182,7 @@ def test_inormhist(benchmark, image_u8, lib):
     elif lib == CONV:
         f = to_float64(cv2.equalizeHist)
     else:
-        f = mvt.inormhist if lib == "mvt" else cv2.equalizeHist
+        f = mvt.inormhist if lib.startswith("mvt") else cv2.equalizeHist
     bench(benchmark, f"inormhist {name}", lib, f, im)
 
 

@@ -97,7 +97,7 @@ def test_iopen(benchmark, images, sename, lib):
         bench(benchmark, group, lib, skimage.morphology.opening, im, fp)
 
 
-@pytest.mark.parametrize("lib", LIBS_MORPH)
+@pytest.mark.parametrize("lib", LIBS_THREADED)
 @pytest.mark.parametrize("sename", list(SES))
 def test_irank_median_uint8(benchmark, images, sename, lib):
     im, se = images["uint8"], SES[sename]
@@ -107,14 +107,14 @@ def test_irank_median_uint8(benchmark, images, sename, lib):
     _irank_median(benchmark, group, im, se, sename, fp, n, lib)
 
 
-@pytest.mark.parametrize("lib", LIBS_MORPH)
+@pytest.mark.parametrize("lib", LIBS_THREADED)
 def test_irank_median_uint8_512(benchmark, camera512, lib):
     fp = SQUARE > 0
     _irank_median(benchmark, "irank median 5x5 512 uint8", camera512, SQUARE, "5x5", fp, 25, lib)
 
 
 def _irank_median(benchmark, group, im, se, sename, fp, n, lib):
-    if lib == "mvt":
+    if lib.startswith("mvt"):
         bench(benchmark, group, lib, mvt.irank, im, (n + 1) // 2, se)
     elif lib.startswith("cv2"):
         if sename != "5x5":
