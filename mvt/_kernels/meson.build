@@ -18,6 +18,7 @@ kernels = [
   '_mono',
   '_hough',
   '_moments',
+  '_kmeans',
   '_colour',
   '_pnm',
 ]
