@@ -380,3 +380,19 @@ def test_inner_bands_do_not_change_the_result(name, monkeypatch):
         else:
             load(name, "pythran").edges(im, np.array([0.1, 0.2, 0.4, 0.2, 0.1]), d, 0, 45, out)
         np.testing.assert_array_equal(out, results[0][0])
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
+@pytest.mark.parametrize(("d", "k", "weighted"), [(1, 1, False), (1, 4, False), (1, 3, True),
+                                                  (3, 5, False), (3, 2, True), (5, 7, False)])
+def test_kmeans_step_matches(ref, d, k, weighted):
+    rng = np.random.default_rng(d * 10 + k)
+    # runs of one cluster (as neighbouring pixels are), exact ties between centres, and labels
+    # that change or not from the previous step
+    data = np.repeat(rng.integers(0, 6, (60, d)).astype(np.float64), 3, axis=0)
+    centres = rng.integers(0, 6, (k, d)).astype(np.float64)
+    centres[-1] = centres[0]  # a tie: the first centre wins
+    weights = rng.integers(1, 4, data.shape[0]).astype(np.float64) if weighted else np.empty(0)
+    labels = rng.integers(-1, k, data.shape[0]).astype(np.int64)
+    _same("_kmeans", "assign", ref, data, centres, weights, labels, np.empty((k, d)),
+          np.empty(k), outs=(3, 4, 5))

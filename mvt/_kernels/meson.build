@@ -71,7 +71,7 @@ configure_file(output: '_builds.py', install: true, install_dir: py.get_install_
 py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')
 # The numpy backend (MVT_BACKEND=numpy, the default without a compiler): the vectorised
 # NumPy/SciPy form of each kernel NAME.py, installed whether or not pythran is used.
-py.install_sources(['_canny_np.py', '_colour_np.py', '_harris_np.py', '_hough_np.py',
+py.install_sources(['_canny_np.py', '_colour_np.py', '_harris_np.py', '_hough_np.py', '_kmeans_np.py',
                     '_label_np.py', '_laplace_np.py', '_match_np.py', '_moments_np.py',
                     '_mono_np.py', '_morph_np.py', '_pnm_np.py', '_rank_np.py',
                     '_regions_np.py', '_sepconv_np.py', '_sobel_np.py'],
