@@ -1,8 +1,9 @@
 // What the processor running mvt can do, for mvt._kernels.load: which build of a kernel to use.
 //
-// Kernels listed in simd_kernels (mvt/_kernels/meson.build) are compiled more than once on
-// x86-64: for the baseline instruction set every x86-64 processor has, with AVX2 as NAME_avx2,
-// and those in avx512_kernels with AVX-512 (F, CD, DQ, BW, VL) as NAME_avx512. A build is only
+// Kernels listed in simd_gain (mvt/_kernels/meson.build) are compiled more than once on x86-64
+// when the build asks for the levels (-Dsimd=avx2,avx512, as wheels do): for the baseline
+// instruction set every x86-64 processor has, with AVX2 as NAME_avx2, and with AVX-512 (F, CD,
+// DQ, BW, VL) as NAME_avx512. A build is only
 // imported where the probe below says the processor runs it, so one wheel runs on every
 // processor.
 #define PY_SSIZE_T_CLEAN

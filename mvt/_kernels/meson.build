@@ -31,9 +31,16 @@ kernels = [
 # narrower build (mvt/_kernels/README.md has the numbers): every other variant would cost compile
 # time for nothing. -ffp-contract=off: no fused multiply-adds, so all builds (and the plain
 # Python) round alike.
+# Measured here (CPU time of one thread, 1024x1024, the better of two alternating runs, AVX2
+# build against baseline): icanny float64 42.5 -> 23.9 ms (-44 %), imono uint8 -31 %, irank
+# 5x5 median uint8 -27 %, imorph max kcircle(3) float64 -24 % (5x5 min uint8 -4 %); below 15 %,
+# so baseline only: ismooth uint8 -6 % and float64 -11 %, iharris -6 %, imatch 0 %. AVX-512
+# over AVX2 (an earlier machine with AVX-512): 5x5 median -18 %; imorph uint8 5x5 -13 %,
+# ismooth -11 %, iharris -2 %, imatch's direct sums -31 % in the kernel but about -11 % of
+# the call.
 simd_gain = {
-  'avx2': ['_sepconv', '_morph', '_harris', '_match', '_rank', '_canny', '_mono'],
-  'avx512': ['_match', '_rank'],
+  'avx2': ['_canny', '_morph', '_rank', '_mono'],
+  'avx512': ['_rank'],
 }
 simd_flags = {
   'avx2': ['-mavx2'],
