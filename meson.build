@@ -45,4 +45,6 @@ if use_pythran
 endif
 
 subdir('mvt')
-summary({'pythran kernels': use_pythran, 'SIMD builds': get_option('simd')}, section: 'mvt')
+summary({'pythran kernels': use_pythran,
+         'SIMD builds': get_option('simd').length() > 0 ? ', '.join(get_option('simd')) : 'none'},
+        section: 'mvt')
