@@ -1,6 +1,6 @@
 # Every .py file of the package is listed in the meson.build of its folder:
 # a file missing here is missing from wheels and editable installs (tests/test_packaging.py checks).
-py.install_sources(['__init__.py', '__init__.pyi', '_util.py', '_records.py', 'py.typed'],
+py.install_sources(['__init__.py', '__init__.pyi', '_util.py', '_records.py', '_imview.py', 'py.typed'],
                    subdir: 'mvt')
 
 foreach pkg : ['_kernels', 'data', 'validation', 'cameras', 'multiview', 'kernels', 'filters', 'monadic', 'morphology',

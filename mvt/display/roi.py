@@ -15,47 +15,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
-from .._util import check_array, check_image, describe
+from .._imview import Roi, _check_corners, _cut
+from .._util import check_image
 
 __all__ = ["iroi"]
-
-
-class Roi(NamedTuple):
-    """The result of :func:`iroi`: the subimage and its corners ``[[top, left], [bottom, right]]``
-    (inclusive, 0-based pixels, an ``(2, 2)`` int array)."""
-
-    subimage: np.ndarray
-    corners: np.ndarray
-
-
-def _check_corners(corners: Any, shape: tuple[int, ...], func: str) -> np.ndarray:
-    arr = check_array(corners, func, "corners",
-                      "a 2x2 numeric array [[top, left], [bottom, right]]", kinds="iuf")
-    if arr.shape != (2, 2):
-        raise ValueError(f"{func}: argument 'corners' must be a 2x2 array [[top, left], "
-                         f"[bottom, right]], got {describe(arr)}")
-    if not np.all(np.isfinite(arr)) or not np.all(np.asarray(arr, float) % 1 == 0):
-        raise ValueError(f"{func}: argument 'corners' must hold integer pixel coordinates, "
-                         f"got {arr.tolist()}")
-    c = arr.astype(np.intp)
-    (top, left), (bottom, right) = c
-    h, w = shape[:2]
-    if top > bottom or left > right:
-        raise ValueError(f"{func}: argument 'corners' must have top <= bottom and left <= right, "
-                         f"got {c.tolist()}")
-    if top < 0 or left < 0 or bottom >= h or right >= w:
-        raise ValueError(f"{func}: argument 'corners' {c.tolist()} reaches outside the "
-                         f"{h}x{w} image (rows 0..{h - 1}, columns 0..{w - 1})")
-    return c
-
-
-def _cut(im: np.ndarray, corners: np.ndarray) -> Roi:
-    (top, left), (bottom, right) = corners
-    return Roi(im[top:bottom + 1, left:right + 1, ...].copy(), corners.copy())
 
 
 def _band_corners(p0: tuple[int, int], p1: tuple[int, int]) -> np.ndarray:

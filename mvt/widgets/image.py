@@ -11,18 +11,20 @@ import numpy as np
 import traitlets as t
 from ipywidgets.widgets.trait_types import bytes_serialization
 
-from .._util import check_image, check_int, check_points, log
-from ..display.roi import Roi, _check_corners, _cut
-from ..display.show import (
+from .._imview import (
     Profile,
+    Roi,
     _check_args,
+    _check_corners,
     _check_pixel,
     _corners_view,
+    _cut,
     _line_profile,
     _png,
     _readout,
     _render,
 )
+from .._util import check_image, check_int, check_points, log
 from ._base import _line_overlay, asset, capture_overlays
 
 __all__ = ["IDisp", "IRoi"]

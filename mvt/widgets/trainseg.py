@@ -10,8 +10,8 @@ import numpy as np
 import traitlets as t
 from ipywidgets.widgets.trait_types import bytes_serialization
 
+from .._imview import _check_pixel, _png, _render
 from .._util import check_image, check_int, log
-from ..display.show import _check_pixel, _png, _render
 from ._base import asset
 
 __all__ = ["TrainSegWidget"]
