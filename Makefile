@@ -52,3 +52,17 @@ lint: $(VENV)/.dev
 
 clean:
 	rm -rf build validation/report .pytest_cache .benchmarks
+
+# --- documentation site (issue 23): docs/_build/html, warnings as errors, no network beyond the
+# package registries (docs/_tools/build.py runs the validation once, then Sphinx).
+.PHONY: docs docs-serve
+
+$(VENV)/.docs: $(VENV)/.build-deps pyproject.toml
+	$(INSTALL) '.[dev,docs]'
+	touch $@
+
+docs: $(VENV)/.docs
+	$(BIN)/python docs/_tools/build.py
+
+docs-serve:
+	$(BIN)/python -m http.server --bind 127.0.0.1 --directory docs/_build/html 8000

@@ -17,7 +17,6 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
 import mvt  # noqa: E402
-from mvt._data import data_path  # noqa: E402
 from mvt.widgets import CameraWidget, IDisp, IRoi, TrainSegWidget  # noqa: E402
 from tests.browser.conftest import ARGS, CHROMIUM  # noqa: E402
 from tests.browser.test_widgets_js import mount  # noqa: E402
@@ -53,7 +52,7 @@ def shoot(page, widget, name, before=None):
 def main():
     from playwright.sync_api import sync_playwright
 
-    lena = mvt.loadpgm(data_path("camera.pgm"))
+    lena = mvt.loadpgm(mvt.data.path("camera.pgm"))
     view = IDisp(lena, title="idisp(lena): readout, zoom, unzoom, line", width=420)
     view.click(300, 180)
     view.line(0, 300, 511, 300)
@@ -68,7 +67,7 @@ def main():
     roi = IRoi(lena, title="iroi(lena): a rubber band", width=420)
     roi.select([[150, 200], [260, 330]])
 
-    scene = mvt.loadppm(data_path("chelsea.ppm")).astype(float)
+    scene = mvt.loadppm(mvt.data.path("chelsea.ppm")).astype(float)
     yy, xx = np.mgrid[:scene.shape[0], :scene.shape[1]]
     for cx, cy, shade in [(60, 60, 1.0), (390, 70, 0.55), (80, 240, 0.75), (380, 250, 0.9)]:
         scene[(xx - cx) ** 2 + (yy - cy) ** 2 <= 22 ** 2] = np.array([235, 205, 30]) * shade

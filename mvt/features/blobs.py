@@ -116,6 +116,16 @@ def iblobs(
     (81.0, 24.0, 24.0, 5.0966, 19, 29, 1.0)
     >>> len(iblobs(im, touch=False)), len(iblobs(im, area=(0, 100)))
     (25, 25)
+
+    The 25 dots that do not touch the border, with their centroids and bounding boxes drawn
+    on the image:
+
+    >>> dots = F[~F.touch]
+    >>> ax = mvt.idisp2(im, title="iblobs: centroids and bounding boxes of 25 dots")
+    >>> _ = ax.plot(dots.x, dots.y, "r+")
+    >>> for b in dots:
+    ...     x0, x1, y0, y1 = b.minx - 0.5, b.maxx + 0.5, b.miny - 0.5, b.maxy + 0.5
+    ...     _ = ax.plot([x0, x1, x1, x0, x0], [y0, y0, y1, y1, y0], "c-", lw=0.8)
     """
     from ..segmentation.label import _check_connect, ilabel
 

@@ -148,9 +148,11 @@ class IDisp(anywidget.AnyWidget):
 
     @contextlib.contextmanager
     def overlay(self) -> Iterator[Any]:
-        """Draw with matplotlib onto the widget: inside the block the current axes are laid out
-        as the image (pixel ``(x, y)`` at the point ``(x, y)``, ``y`` down); on leaving it,
-        every line, marker, scatter point, patch and text drawn is added to :attr:`overlays`::
+        """Draw with matplotlib onto the widget.
+
+        Inside the block the current axes are laid out as the image (pixel ``(x, y)`` at the
+        point ``(x, y)``, ``y`` down); on leaving it, every line, marker, scatter point, patch
+        and text drawn is added to :attr:`overlays`::
 
             with d.overlay():
                 mvt.markfeatures(corners, 10, "sb")

@@ -1,0 +1,366 @@
+"""The documentation site: built with warnings as errors, complete, and working in a browser.
+
+The site is built once per session by ``docs/_tools/build.py`` (what ``make docs`` runs) into
+``docs/_build/html``; ``MVT_DOCS_SITE=DIR`` tests an already built site instead. The browser
+tests open it in Debian's headless Chromium through Playwright, from ``file://`` and from
+``python -m http.server`` on 127.0.0.1, with every other request aborted and counted as a
+failure. Without Chromium or Playwright they skip, unless ``CI=true``.
+"""
+
+from __future__ import annotations
+
+import html.parser
+import io
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.parse
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import mvt
+import mvt.data
+
+pytest.importorskip("sphinx")
+pytest.importorskip("myst_nb")
+pytest.importorskip("numpydoc")
+pytest.importorskip("pydata_sphinx_theme")
+
+pytestmark = pytest.mark.slow
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+# Debian's Chromium here and in .ci/run; MVT_CHROMIUM names another (the GitHub workflow's Chrome)
+CHROMIUM = Path(os.environ.get("MVT_CHROMIUM", "/usr/bin/chromium"))
+CI = os.environ.get("CI", "").lower() == "true"
+RUNTIME = {"BACKEND", "SIMD", "get_num_threads", "set_num_threads"}
+
+
+@pytest.fixture(scope="session")
+def site() -> Path:
+    """The built site's folder (built here unless MVT_DOCS_SITE names one)."""
+    given = os.environ.get("MVT_DOCS_SITE")
+    if given:
+        return Path(given)
+    out = DOCS / "_build" / "html"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    # the notebooks' kernels and the validation run must import the mvt under test
+    env["PYTHONPATH"] = os.pathsep.join(
+        [str(Path(mvt.__file__).resolve().parents[1]), env.get("PYTHONPATH", "")]).rstrip(
+        os.pathsep)
+    proc = subprocess.run([sys.executable, str(DOCS / "_tools" / "build.py"), "--out",
+                           str(out)], cwd=ROOT, env=env, capture_output=True, text=True,
+                          timeout=1800)
+    if proc.returncode:
+        pytest.fail(f"the docs build failed (exit {proc.returncode}):\n"
+                    f"{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}")
+    assert "WARNING" not in proc.stderr, proc.stderr[-8000:]
+    return out
+
+
+# ----------------------------------------------------------------------------------------------
+# the pages
+
+
+def test_build_writes_the_site(site):
+    for page in ("index.html", "search.html", "searchindex.js", "reference/index.html",
+                 "validation/index.html", "performance.html", "matlab.html",
+                 "differences.html", "install.html", "guides/index.html"):
+        assert (site / page).is_file(), page
+    assert len(list((site / "guides").glob("0*.html"))) == len(
+        list((ROOT / "notebooks").glob("*.ipynb")))
+
+
+def test_every_public_name_has_a_reference_page(site):
+    pages = {p.stem for p in (site / "reference" / "api").glob("*.html")}
+    top = {p.removeprefix("mvt.") for p in pages if p.count(".") == 1}
+    assert top == set(mvt.__all__)
+    assert {f"mvt.data.{n}" for n in mvt.data.__all__} <= pages
+    for chapter in ("cameras", "features", "hough", "io", "display"):
+        assert (site / "reference" / f"{chapter}.html").is_file()
+
+
+def test_the_search_index_knows_every_function(site):
+    text = (site / "searchindex.js").read_text()
+    for name in ("iblobs", "ihough", "kgauss", "colorseg", "yuvread"):
+        assert f'"mvt.{name}"' in text, name
+
+
+def test_no_page_loads_anything_from_another_site(site):
+    # scripts, styles, images and fonts only from the site itself
+    for page in site.rglob("*.html"):
+        parser = _Links()
+        parser.feed(page.read_text(encoding="utf-8"))
+        external = [u for tag, attr, u in parser.links
+                    if attr == "src" or tag == "link" and "stylesheet" in parser.rel.get(u, "")
+                    if urllib.parse.urlsplit(u).scheme in ("http", "https")
+                    or u.startswith("//")]
+        assert not external, (page, external)
+
+
+class _Links(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.links: list[tuple[str, str, str]] = []
+        self.ids: set[str] = set()
+        self.rel: dict[str, str] = {}
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        if tag == "a" and a.get("name"):
+            self.ids.add(a["name"])
+        for attr in ("href", "src"):
+            if a.get(attr) and tag in ("a", "link", "script", "img", "iframe"):
+                self.links.append((tag, attr, a[attr]))
+                if tag == "link":
+                    self.rel[a[attr]] = a.get("rel") or ""
+
+
+def test_every_internal_link_and_anchor_resolves(site):
+    parsed: dict[Path, _Links] = {}
+
+    def parse(path: Path) -> _Links:
+        if path not in parsed:
+            p = _Links()
+            p.feed(path.read_text(encoding="utf-8", errors="replace"))
+            parsed[path] = p
+        return parsed[path]
+
+    broken = []
+    checked = 0
+    for page in sorted(site.rglob("*.html")):
+        if "_static" in page.parts:
+            continue
+        for _tag, _attr, url in parse(page).links:
+            parts = urllib.parse.urlsplit(url)
+            if parts.scheme or url.startswith("//"):
+                continue  # external (links only: the test above keeps resources local)
+            target = page if not parts.path else (page.parent / urllib.parse.unquote(
+                parts.path)).resolve()
+            if target.is_dir():
+                target = target / "index.html"
+            checked += 1
+            if not target.exists():
+                broken.append(f"{page.relative_to(site)}: {url} (no file)")
+            elif parts.fragment and target.suffix == ".html" and \
+                    urllib.parse.unquote(parts.fragment) not in parse(target).ids:
+                broken.append(f"{page.relative_to(site)}: {url} (no anchor)")
+    assert checked > 1000
+    assert not broken, "\n".join(broken[:50])
+
+
+# ----------------------------------------------------------------------------------------------
+# in the browser
+
+ARGS = [
+    "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+    "--disable-dev-shm-usage", "--allow-file-access-from-files",
+    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
+]
+
+
+def _need_browser():
+    missing = []
+    if not CHROMIUM.exists():
+        missing.append(f"{CHROMIUM} (apt-get install chromium)")
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        missing.append("playwright")
+    if missing:
+        msg = "the docs browser tests need " + " and ".join(missing)
+        if CI:
+            pytest.fail(msg + " (CI=true: they must run)")
+        pytest.skip(msg)
+
+
+@pytest.fixture(scope="session")
+def server(site):
+    """``python -m http.server`` serving the site on 127.0.0.1, stopped by its PID."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    proc = subprocess.Popen([sys.executable, "-m", "http.server", str(port), "--bind",
+                             "127.0.0.1", "--directory", str(site)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                urllib.request.urlopen(url, timeout=2).close()
+                break
+            except OSError:
+                if time.monotonic() > deadline or proc.poll() is not None:
+                    pytest.fail("python -m http.server did not answer")
+                time.sleep(0.2)
+        yield url
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=10)
+
+
+@pytest.fixture(scope="session")
+def browser():
+    _need_browser()
+    from playwright.sync_api import sync_playwright
+
+    profile = tempfile.mkdtemp(prefix="mvt-docs-chromium-")
+    with sync_playwright() as pw:
+        context = pw.chromium.launch_persistent_context(
+            profile, executable_path=str(CHROMIUM), headless=True, args=ARGS,
+            viewport={"width": 1400, "height": 1000}, device_scale_factor=1)
+        try:
+            yield context
+        finally:
+            context.close()
+            shutil.rmtree(profile, ignore_errors=True)
+
+
+@pytest.fixture(params=["file", "http"])
+def open_page(request, browser, site):
+    """open_page(path) -> a loaded page of the site, from file:// or from the local server.
+    Every request outside the site is aborted and recorded; the test fails on any of them, on
+    any failed request and on any script error."""
+    base = site.resolve().as_uri() + "/" if request.param == "file" else \
+        request.getfixturevalue("server")
+    blocked: list[str] = []
+    failed: list[str] = []
+    errors: list[str] = []
+
+    def route(r):
+        url = r.request.url
+        if url.startswith((base, "data:", "blob:")):
+            r.continue_()
+        else:
+            blocked.append(url)
+            r.abort()
+
+    page = browser.new_page()
+    page.route("**/*", route)
+    page.on("requestfailed", lambda r: failed.append(f"{r.url} {r.failure}"))
+    page.on("response", lambda r: failed.append(f"{r.url} {r.status}") if r.status >= 400
+            else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+
+    def go(path: str):
+        page.goto(base + path, wait_until="load")
+        return page
+
+    go.page = page
+    yield go
+    try:
+        assert not blocked, f"requests outside the site: {blocked}"
+        assert not failed, f"failed requests: {failed}"
+        assert not errors, f"script errors: {errors}"
+    finally:
+        page.close()
+
+
+def test_index_loads(open_page):
+    page = open_page("index.html")
+    assert "mvt" in page.title()
+    assert page.locator("a[href*='reference/index.html']").count() > 0
+
+
+def _loaded_images(page, selector: str) -> int:
+    page.wait_for_function(
+        "s => [...document.querySelectorAll(s)].every(i => i.complete)", arg=selector)
+    return page.evaluate(
+        "s => [...document.querySelectorAll(s)].filter(i => i.naturalWidth > 0).length", selector)
+
+
+def test_iblobs_page_shows_its_example_figure_and_validation_box(open_page, site):
+    page = open_page("reference/api/mvt.iblobs.html")
+    assert page.locator("dt#mvt\\.iblobs").count() == 1
+    assert _loaded_images(page, "img.mvt-example-figure") >= 1
+    box = page.locator(".mvt-validated")
+    assert box.is_visible()
+    summary = json.loads((DOCS / "_build" / "validation" / "summary.json").read_text()) \
+        if not os.environ.get("MVT_DOCS_SITE") else None
+    rows = box.locator("tbody tr").count()
+    if summary is not None:
+        assert rows == sum(r["function"] == "iblobs" for r in summary) > 0
+    else:
+        assert rows > 0
+    assert "pass" in box.inner_text()
+
+
+def test_search_for_hough_finds_ihough(open_page):
+    page = open_page("search.html?q=hough")
+    link = page.locator("#search-results a[href*='mvt.ihough.html']")
+    link.first.wait_for(timeout=30000)
+    assert link.count() >= 1
+
+
+def test_notebook_05_page_shows_its_figures(open_page):
+    page = open_page("guides/05-segmentation-and-blobs.html")
+    assert _loaded_images(page, "div.cell_output img") >= 4
+
+
+def test_notebook_09_page_renders_idisp_from_saved_state(open_page):
+    page = open_page("guides/09-interactive.html")
+    canvas = page.locator("canvas.mvt-canvas").first
+    canvas.wait_for(timeout=30000)
+    page.wait_for_function("() => { const c = document.querySelector('canvas.mvt-canvas');"
+                           " return c && c.width >= 256; }", timeout=30000)
+    page.wait_for_timeout(300)  # the PNG is decoded, then drawn
+    from PIL import Image
+
+    from mvt._imview import _render
+
+    shot = np.asarray(Image.open(io.BytesIO(canvas.screenshot())).convert("RGB"))
+    lena = mvt.loadpgm(mvt.data.path("camera.pgm"))
+    picture = _render(lena)
+    # the widget shows the 512x512 image in a 512x512 CSS box: one screen pixel per image
+    # pixel (device scale 1); sample away from the overlays the notebook adds
+    assert shot.shape[:2] == (512, 512)
+    for x, y in [(50, 50), (200, 120), (480, 20), (30, 470)]:
+        assert shot[y, x].tolist() == [picture[y, x]] * 3, (x, y)
+    assert len(set(shot[::16, ::16].ravel().tolist())) > 50  # a photograph, not a fill
+
+
+def test_validation_page_lists_every_manual_function(open_page):
+    page = open_page("validation/index.html")
+    table = page.locator("table.mvt-validation-summary")
+    text = table.inner_text()
+    names = set(mvt.__all__) - RUNTIME
+    assert table.locator("tbody tr").count() >= len(names)
+    missing = [n for n in names if f"\n{n}\t" not in f"\n{text}"]
+    assert not missing
+    page.locator("a[href*='validation/features.html'], a[href='features.html']").first.click()
+    page.wait_for_load_state("load")
+    assert page.locator("table").count() > 3
+
+
+def test_performance_page_shows_tables_and_charts_or_says_why_not(open_page):
+    page = open_page("performance.html")
+    if (ROOT / "benchmarks" / "results.json").is_file():
+        assert _loaded_images(page, "img.mvt-bench-chart") == 1
+        groups = json.loads((ROOT / "benchmarks" / "results.json").read_text())["groups"]
+        assert page.locator("table.mvt-bench-table tbody tr").count() == len(groups)
+    else:
+        assert "results.json is not in this checkout" in page.inner_text("article")
+
+
+def test_differences_page_filters_its_tables(open_page):
+    page = open_page("differences.html")
+    rows = page.locator("article table tbody tr")
+    total = rows.count()
+    assert total > 50
+    page.fill("#mvt-filter-page", "ihough")
+    visible = page.evaluate("() => [...document.querySelectorAll('article table tbody tr')]"
+                            ".filter(r => r.style.display !== 'none').length")
+    assert 0 < visible < total
