@@ -9,6 +9,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")  # the Example figures are drawn while the pages are generated
+# the notebooks' kernels inherit the environment: their figures must be inline outputs, whatever
+# MPLBACKEND the caller had (Agg would draw them nowhere)
+os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
 
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS / "_ext"))

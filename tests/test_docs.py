@@ -52,7 +52,7 @@ def site() -> Path:
     if given:
         return Path(given)
     out = DOCS / "_build" / "html"
-    env = dict(os.environ, MPLBACKEND="Agg")
+    env = dict(os.environ)
     # the notebooks' kernels and the validation run must import the mvt under test
     env["PYTHONPATH"] = os.pathsep.join(
         [str(Path(mvt.__file__).resolve().parents[1]), env.get("PYTHONPATH", "")]).rstrip(
@@ -63,7 +63,7 @@ def site() -> Path:
     if proc.returncode:
         pytest.fail(f"the docs build failed (exit {proc.returncode}):\n"
                     f"{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}")
-    assert "WARNING" not in proc.stderr, proc.stderr[-8000:]
+    assert "WARNING:" not in proc.stderr, proc.stderr[-8000:]  # (a kernel logs "WARNING |")
     return out
 
 
@@ -292,7 +292,8 @@ def test_iblobs_page_shows_its_example_figure_and_validation_box(open_page, site
         if not os.environ.get("MVT_DOCS_SITE") else None
     rows = box.locator("tbody tr").count()
     if summary is not None:
-        assert rows == sum(r["function"] == "iblobs" for r in summary) > 0
+        # a row's function may add what was compared: "iblobs area, bbox"
+        assert rows == sum(r["function"].split()[0] == "iblobs" for r in summary) > 0
     else:
         assert rows > 0
     assert "pass" in box.inner_text()
@@ -321,12 +322,14 @@ def test_notebook_09_page_renders_idisp_from_saved_state(open_page):
 
     from mvt._imview import _render
 
-    shot = np.asarray(Image.open(io.BytesIO(canvas.screenshot())).convert("RGB"))
+    box = canvas.bounding_box()
+    clip = {"x": round(box["x"]), "y": round(box["y"]), "width": 512, "height": 512}
+    shot = np.asarray(Image.open(io.BytesIO(page.screenshot(clip=clip))).convert("RGB"))
     lena = mvt.loadpgm(mvt.data.path("camera.pgm"))
     picture = _render(lena)
     # the widget shows the 512x512 image in a 512x512 CSS box: one screen pixel per image
     # pixel (device scale 1); sample away from the overlays the notebook adds
-    assert shot.shape[:2] == (512, 512)
+    assert (round(box["width"]), round(box["height"])) == (512, 512)
     for x, y in [(50, 50), (200, 120), (480, 20), (30, 470)]:
         assert shot[y, x].tolist() == [picture[y, x]] * 3, (x, y)
     assert len(set(shot[::16, ::16].ravel().tolist())) > 50  # a photograph, not a fill
@@ -334,12 +337,10 @@ def test_notebook_09_page_renders_idisp_from_saved_state(open_page):
 
 def test_validation_page_lists_every_manual_function(open_page):
     page = open_page("validation/index.html")
-    table = page.locator("table.mvt-validation-summary")
-    text = table.inner_text()
-    names = set(mvt.__all__) - RUNTIME
-    assert table.locator("tbody tr").count() >= len(names)
-    missing = [n for n in names if f"\n{n}\t" not in f"\n{text}"]
-    assert not missing
+    listed = page.evaluate("() => [...document.querySelectorAll("
+                           "'table.mvt-validation-summary tbody tr')]"
+                           ".map(r => r.cells[0].textContent.trim())")
+    assert sorted(listed) == sorted(set(mvt.__all__) - RUNTIME)
     page.locator("a[href*='validation/features.html'], a[href='features.html']").first.click()
     page.wait_for_load_state("load")
     assert page.locator("table").count() > 3
@@ -364,3 +365,55 @@ def test_differences_page_filters_its_tables(open_page):
     visible = page.evaluate("() => [...document.querySelectorAll('article table tbody tr')]"
                             ".filter(r => r.style.display !== 'none').length")
     assert 0 < visible < total
+
+
+# ----------------------------------------------------------------------------------------------
+# the generators on inputs of the shared formats (no build needed)
+
+
+@pytest.fixture
+def gen():
+    sys.path.insert(0, str(DOCS / "_ext"))
+    try:
+        import mvt_docs
+
+        yield mvt_docs
+    finally:
+        sys.path.remove(str(DOCS / "_ext"))
+
+
+def test_performance_page_from_a_results_file(gen, tmp_path):
+    results = tmp_path / "results.json"
+    groups = [{"name": f"ismooth sigma=2 uint8 {n}x{n}", "operation": "ismooth", "size": n,
+               "dtype": "uint8", "peer": "cv2-1t",
+               "times_s": {"mvt": 0.0071, "mvt-1t": 0.0102, "cv2-1t": 0.0061},
+               "mvt_ratio": 1.16, "mvt1t_ratio": 1.67, "floor_multiple": 3.2}
+              for n in (512, 2048)]
+    results.write_text(json.dumps({"date": "2026-12-18T04:00:00Z", "commit": "abc123",
+                                   "cpu": "Some CPU @ 2.0GHz", "machine": "2 cores, 24 GiB",
+                                   "simd": "avx2", "python": "3.11.7", "groups": groups}))
+    gen.write_performance(tmp_path, results)
+    text = (tmp_path / "performance.rst").read_text()
+    assert "Some CPU @ 2.0GHz" in text and "``abc123``" in text
+    assert text.count("ismooth sigma=2 uint8") == 2 and "1.16" in text and "1.67" in text
+    from PIL import Image
+
+    with Image.open(tmp_path / "performance" / "ratios.png") as im:
+        assert im.width > 300
+
+
+def test_performance_page_without_results_says_so(gen, tmp_path):
+    gen.write_performance(tmp_path, tmp_path / "missing.json")
+    assert "is not in this checkout" in (tmp_path / "performance.rst").read_text()
+
+
+def test_matlab_page_renders_whatever_the_table_holds(gen, tmp_path):
+    table = tmp_path / "matlab.csv"
+    table.write_text("manual_name,matlab_call,mvt_call,notes\n"
+                     'iblobs,"F = iblobs(im, \'area\', [300 Inf])",'
+                     '"F = mvt.iblobs(im, area=(300, np.inf))",'
+                     "options become keywords; F(2) is F[1]\n")
+    gen.write_matlab(tmp_path, table)
+    text = (tmp_path / "matlab.rst").read_text()
+    assert "``F = mvt.iblobs(im, area=(300, np.inf))``" in text
+    assert "F(2) is F\\[1\\]" in text

@@ -130,9 +130,13 @@ def _resolve(dotted: str) -> Any:
 
 
 def _esc(text: Any) -> str:
-    """Plain text safe in reStructuredText (every markup character escaped)."""
+    """Plain text safe in reStructuredText: inline markup escaped, no accidental list."""
     s = " ".join(str(text).split())
-    return re.sub(r"([\\`*_|<>\[\]{}:#=~^+-])", r"\\\1", s) if s else "—"
+    if not s:
+        return "—"
+    s = re.sub(r"([\\`*_|\[\]])", r"\\\1", s)
+    # a cell that starts like a list item or a heading would become one
+    return "\\" + s if re.match(r"[-+#=>]|\d+[.)]\s", s) else s
 
 
 def _lit(text: Any) -> str:
@@ -185,6 +189,19 @@ def load_validation(path: Path) -> list[dict[str, Any]] | None:
     return rows
 
 
+def row_function(r: dict[str, Any]) -> str:
+    """The function a row is about: its ``function`` may add what was compared
+    (``"iblobs area, bbox"``)."""
+    m = re.match(r"[A-Za-z_][A-Za-z0-9_]*", r["function"].strip())
+    return m.group() if m else r["function"]
+
+
+def _what(r: dict[str, Any]) -> str:
+    """What the row compared, when its ``function`` says more than the name."""
+    rest = r["function"].strip()[len(row_function(r)):].strip(" ,:")
+    return f" ({_esc(rest)})" if rest else ""
+
+
 def _ratio(r: dict[str, Any]) -> float:
     err, tol = float(r["max_error"]), float(r["tolerance"])
     if err == 0:
@@ -209,7 +226,7 @@ def _validation_box(rows: list[dict[str, Any]] | None, short: str) -> str:
                    ":doc:`/validation/index`.")
     else:
         body = _table(["reference", "input", "tolerance", "max error", "result"],
-                      [[_lit(r["reference"]), _lit(r["input"]), _fmt(r["tolerance"]),
+                      [[_lit(r["reference"]) + _what(r), _lit(r["input"]), _fmt(r["tolerance"]),
                         _fmt(r["max_error"]), _result(r)] for r in rows],
                       widths="30 25 10 10 25")
         out.extend("   " + line if line else "" for line in body.splitlines())
@@ -279,7 +296,7 @@ def write_reference(out: Path, groups: dict, validation: list | None) -> int:
     figs.mkdir()
     by_function: dict[str, list] = defaultdict(list)
     for r in validation or []:
-        by_function[r["function"]].append(r)
+        by_function[row_function(r)].append(r)
     titles = {**CHAPTERS, RUNTIME: RUNTIME_TITLE, **HELPERS}
     order = [*CHAPTERS, RUNTIME, *HELPERS]
     index = [_title("Reference"),
@@ -297,8 +314,11 @@ def write_reference(out: Path, groups: dict, validation: list | None) -> int:
         if group in CHAPTERS or group in HELPERS:
             lines.append(f".. automodule:: mvt.{group}\n   :no-members:\n")
             lines.append(".. currentmodule:: None\n")
-        lines.append(".. autosummary::\n")
-        lines += [f"   {dotted}" for _, dotted in groups[group]]
+        if group == RUNTIME:  # strings have no docstring of their own for a summary
+            lines += [f"- :py:obj:`{dotted}`" for _, dotted in groups[group]]
+        else:
+            lines.append(".. autosummary::\n")
+            lines += [f"   {dotted}" for _, dotted in groups[group]]
         lines.append("\n.. toctree::\n   :hidden:\n")
         lines += [f"   api/{page}" for page, _ in groups[group]]
         (ref / f"{group}.rst").write_text("\n".join(lines) + "\n")
@@ -333,8 +353,14 @@ def write_reference(out: Path, groups: dict, validation: list | None) -> int:
 
 
 def _chapter_of(groups: dict) -> dict[str, str]:
+    """The manual's names (those of ``mvt.__all__``) -> their chapter."""
     return {dotted.rsplit(".", 1)[1]: group for group, items in groups.items()
-            for _, dotted in items if group in CHAPTERS}
+            for _, dotted in items if group in CHAPTERS and dotted.count(".") == 1}
+
+
+def _label(pkg: str, name: str) -> str:
+    # labels are case-folded: mark capitals so that KMeans and kmeans cannot collide
+    return f"val-{pkg}-" + "".join(f"{c.lower()}_" if c.isupper() else c for c in name)
 
 
 def write_validation(out: Path, groups: dict, rows: list | None, source: Path) -> None:
@@ -349,7 +375,7 @@ def write_validation(out: Path, groups: dict, rows: list | None, source: Path) -
     chapter = _chapter_of(groups)
     by_function: dict[str, list] = defaultdict(list)
     for r in rows:
-        by_function[r["function"]].append(r)
+        by_function[row_function(r)].append(r)
     passed = sum(r["passed"] for r in rows)
     intended = sum(bool(r.get("intended_difference")) for r in rows)
     covered = [f for f in chapter if by_function.get(f)]
@@ -366,7 +392,7 @@ def write_validation(out: Path, groups: dict, rows: list | None, source: Path) -
     summary = []
     for name in sorted(chapter, key=str.lower):
         rs = by_function.get(name, [])
-        link = f":doc:`{name} </validation/{chapter[name]}>`"
+        link = f":ref:`{name} <{_label(chapter[name], name)}>`"
         if not rs:
             summary.append([link, chapter[name], "0", "—", "—", "no row in the report"])
             continue
@@ -393,15 +419,16 @@ def write_validation(out: Path, groups: dict, rows: list | None, source: Path) -
         text = [_title(f"Validation: {title}"), f"The rows of the report for the functions of "
                 f":ref:`ref-{pkg}`.\n"]
         for name in sorted((n for n, c in chapter.items() if c == pkg), key=str.lower):
-            text.append(f".. _val-{pkg}-{name.lower()}:\n")
+            text.append(f".. _{_label(pkg, name)}:\n")
             text.append(_title(name, "-"))
             rs = by_function.get(name, [])
             if not rs:
                 text.append("No row of the validation report names this function.\n")
                 continue
             text.append(_table(["reference", "input", "tolerance", "max error", "result"],
-                               [[_lit(r["reference"]), _lit(r["input"]), _fmt(r["tolerance"]),
-                                 _fmt(r["max_error"]), _result(r)] for r in rs],
+                               [[_lit(r["reference"]) + _what(r), _lit(r["input"]),
+                                 _fmt(r["tolerance"]), _fmt(r["max_error"]), _result(r)]
+                                for r in rs],
                                widths="30 25 10 10 25"))
         (val / f"{pkg}.rst").write_text("\n".join(text) + "\n")
 
@@ -494,13 +521,17 @@ def write_guides(out: Path) -> None:
     guides = out / "guides"
     guides.mkdir()
     names = []
+    # MVT_DOCS_NOTEBOOKS=05,09 builds only those guides (a quick look while editing)
+    only = [p for p in os.environ.get("MVT_DOCS_NOTEBOOKS", "").split(",") if p]
     for nb_path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        if only and not nb_path.name.startswith(tuple(only)):
+            continue
         nb = nbformat.read(nb_path, as_version=4)
         note = KERNEL_NOTE.get(nb_path.stem)
         if note:
             first = 1 if nb.cells and nb.cells[0].cell_type == "markdown" else 0
             nb.cells.insert(first, nbformat.v4.new_markdown_cell(
-                ":::{note}\n" + note.replace("``", "`") + "\n:::"))
+                "```{note}\n" + note.replace("``", "`") + "\n```"))
         nbformat.write(nb, guides / nb_path.name)
         names.append(nb_path.stem)
     index = [_title("Guides"),
