@@ -322,6 +322,7 @@ def test_notebook_09_page_renders_idisp_from_saved_state(open_page):
 
     from mvt._imview import _render
 
+    canvas.scroll_into_view_if_needed()
     box = canvas.bounding_box()
     clip = {"x": round(box["x"]), "y": round(box["y"]), "width": 512, "height": 512}
     shot = np.asarray(Image.open(io.BytesIO(page.screenshot(clip=clip))).convert("RGB"))
@@ -341,9 +342,11 @@ def test_validation_page_lists_every_manual_function(open_page):
                            "'table.mvt-validation-summary tbody tr')]"
                            ".map(r => r.cells[0].textContent.trim())")
     assert sorted(listed) == sorted(set(mvt.__all__) - RUNTIME)
-    page.locator("a[href*='validation/features.html'], a[href='features.html']").first.click()
+    page.locator("table.mvt-validation-summary a[href^='features.html#val-features-iblobs']"
+                 ).first.click()
     page.wait_for_load_state("load")
-    assert page.locator("table").count() > 3
+    assert page.url.endswith("features.html#val-features-iblobs")
+    assert page.locator("section:has(> #val-features-iblobs) table tbody tr").count() > 0
 
 
 def test_performance_page_shows_tables_and_charts_or_says_why_not(open_page):
