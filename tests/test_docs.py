@@ -420,3 +420,18 @@ def test_matlab_page_renders_whatever_the_table_holds(gen, tmp_path):
     text = (tmp_path / "matlab.rst").read_text()
     assert "``F = mvt.iblobs(im, area=(300, np.inf))``" in text
     assert "F(2) is F\\[1\\]" in text
+
+
+def test_no_notebook_or_guide_uses_a_private_name():
+    import re
+
+    import nbformat
+
+    private = re.compile(r"\bmvt(\.\w+)*\._\w+|from\s+mvt(\.\w+)*\s+import\s+[^#\n]*\b_\w+")
+    for path in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        nb = nbformat.read(path, as_version=4)
+        for cell in nb.cells:
+            if cell.cell_type == "code":
+                assert not private.search(cell.source), (path.name, cell.source[:200])
+    for page in ("index.md", "install.md", "widgets.md"):
+        assert not private.search((DOCS / page).read_text()), page
