@@ -336,6 +336,14 @@ def test_notebook_09_page_renders_idisp_from_saved_state(open_page):
     assert len(set(shot[::16, ::16].ravel().tolist())) > 50  # a photograph, not a fill
 
 
+def test_notebook_02_animation_player_works_offline(open_page):
+    # matplotlib's to_jshtml links Font Awesome from a CDN; the site serves its own copy
+    page = open_page("guides/02-camera-and-geometry.html")
+    assert page.locator(".animation").count() >= 1
+    assert page.evaluate("() => [...document.styleSheets].some(s => s.href && "
+                         "s.href.includes('_static/font-awesome/css/font-awesome.min.css'))")
+
+
 def test_validation_page_lists_every_manual_function(open_page):
     page = open_page("validation/index.html")
     listed = page.evaluate("() => [...document.querySelectorAll("

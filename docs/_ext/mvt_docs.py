@@ -593,6 +593,24 @@ def generate(app: Sphinx) -> None:
     log.info("mvt_docs: %d reference pages", n)
 
 
+# What notebook outputs link from a CDN, and the copy the site serves instead (site_js.py)
+CDN_TO_SITE = {
+    "https://maxcdn.bootstrapcdn.com/font-awesome/4.4.0/css/font-awesome.min.css":
+        "_static/font-awesome/css/font-awesome.min.css",
+}
+
+
+def local_resources(app: Sphinx, pagename: str, templatename: str, context: dict,
+                    doctree: Any) -> None:
+    body = context.get("body")
+    if not body:
+        return
+    for url, local in CDN_TO_SITE.items():
+        if url in body:
+            body = body.replace(url, context["pathto"](local, 1))
+    context["body"] = body
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
     default = os.environ.get("MVT_DOCS_VALIDATION",
                              str(DOCS / "_build" / "validation" / "summary.json"))
@@ -600,4 +618,5 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.add_config_value("mvt_benchmarks", str(ROOT / "benchmarks" / "results.json"), "env")
     app.add_config_value("mvt_matlab_csv", str(DOCS / "matlab.csv"), "env")
     app.connect("builder-inited", generate)
+    app.connect("html-page-context", local_resources)
     return {"parallel_read_safe": True, "version": "1"}

@@ -4,15 +4,14 @@
   (``@jupyter-widgets/html-manager``, which also defines ``@jupyter-widgets/base`` and
   ``controls``) and anywidget's front end (mvt's widgets are anywidgets; their own modules travel
   inside the saved widget state as ``_esm`` text).
-- A page with mathematics needs MathJax.
+- A page with mathematics needs MathJax; matplotlib's animation player needs Font Awesome.
 
-require.js, the HTML manager and MathJax come from the npm registry with ``npm pack``, at the
-versions and sha512 integrity pinned in ``docs/site-js.lock.json`` (a pack that does not match
-stops the build). anywidget's front end is the AMD build that the installed anywidget wheel
-ships (``anywidget/nbextension/index.js``), so it always matches the Python side that wrote the
-state. The files land in ``docs/_build/site-js/`` (served as ``_static/widgets/`` and
-``_static/mathjax/``); the packs are kept in ``docs/_build/npm-cache/``, so a rebuild needs no
-network.
+require.js, the HTML manager, MathJax and Font Awesome come from the npm registry with
+``npm pack``, at the versions and sha512 integrity pinned in ``docs/site-js.lock.json`` (a pack
+that does not match stops the build). anywidget's front end is the AMD build that the installed
+anywidget wheel ships (``anywidget/nbextension/index.js``), so it always matches the Python side
+that wrote the state. The files land in ``docs/_build/site-js/`` (served from ``_static/``); the
+packs are kept in ``docs/_build/npm-cache/``, so a rebuild needs no network.
 
 ``python docs/_tools/site_js.py`` does it; ``make docs`` runs it first.
 """
@@ -41,6 +40,9 @@ USE = {
                                        "*.svg"]),
     "mathjax": ("mathjax", "es5/", ["tex-chtml.js", "output/chtml/", "input/tex/extensions/",
                                     "ui/", "a11y/"]),
+    # the icons of matplotlib's animation player (to_jshtml links them from a CDN; mvt_docs
+    # points that link here)
+    "font-awesome": ("font-awesome", "", ["css/font-awesome.min.css", "fonts/"]),
 }
 
 
@@ -66,7 +68,7 @@ def _used(rel: str, parts: list[str]) -> bool:
         if part.endswith("/"):
             if rel.startswith(part):
                 return True
-        elif "/" not in rel and Path(rel).match(part):
+        elif rel == part or "/" not in rel and Path(rel).match(part):
             return True
     return False
 
