@@ -253,16 +253,39 @@ def example_figures(obj: Any, page: str, outdir: Path) -> list[str]:
     globs = dict(vars(module)) if module is not None else {}
     test = doctest.DocTestParser().get_doctest(doc, globs, page, None, 0)
     plt.close("all")
+    drawn: dict[int, bytes] = {}  # figure number -> PNG, in the order they were made
+    real_close = plt.close
+
+    def keep(fig: Any) -> None:
+        import io
+
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=72, bbox_inches="tight")
+        drawn[fig.number] = buf.getvalue()
+
+    def close(which: Any = None) -> None:
+        # an Example that tidies up with plt.close("all") still shows what it drew
+        figs = [plt.figure(n) for n in plt.get_fignums()] if which in (None, "all") else \
+            [which] if hasattr(which, "savefig") else []
+        for fig in figs:
+            keep(fig)
+        real_close(which)
+
     runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
-    with tempfile.TemporaryDirectory() as tmp, contextlib.chdir(tmp):
-        runner.run(test, out=lambda _s: None, clear_globs=True)
+    plt.close = close
+    try:
+        with tempfile.TemporaryDirectory() as tmp, contextlib.chdir(tmp):
+            runner.run(test, out=lambda _s: None, clear_globs=True)
+        for num in plt.get_fignums():
+            keep(plt.figure(num))
+    finally:
+        plt.close = real_close
+        real_close("all")
     names = []
-    for k, num in enumerate(plt.get_fignums(), 1):
-        fig = plt.figure(num)
+    for k, num in enumerate(sorted(drawn), 1):
         name = f"{page}-{k}.png"
-        fig.savefig(outdir / name, dpi=72, bbox_inches="tight")
+        (outdir / name).write_bytes(drawn[num])
         names.append(name)
-    plt.close("all")
     return names
 
 
