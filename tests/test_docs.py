@@ -443,3 +443,17 @@ def test_no_notebook_or_guide_uses_a_private_name():
                 assert not private.search(cell.source), (path.name, cell.source[:200])
     for page in ("index.md", "install.md", "widgets.md"):
         assert not private.search((DOCS / page).read_text()), page
+
+
+def test_the_dev_extra_holds_the_docs_extra():
+    # make test installs the dev extra and runs this file, which builds the site
+    import re
+
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+
+    def names(reqs):
+        return {re.match(r"[A-Za-z0-9_.-]+", r).group().lower() for r in reqs}
+
+    assert names(extras["docs"]) <= names(extras["dev"])
