@@ -105,3 +105,13 @@ bench-compare: $(TEST_STAMP)
 	$(BIN)/python -m pytest benchmarks --benchmark-only --benchmark-columns=median,iqr,rounds \
 		--benchmark-sort=name -p no:randomly --bench-json=.benchmarks/new.json $(PYTEST_ARGS)
 	$(BIN)/python -m benchmarks.results compare benchmarks/results.json .benchmarks/new.json
+
+# --- documentation site (issue 23): docs/_build/html, warnings as errors, no network beyond the
+# package registries (docs/_tools/build.py runs the validation once, then Sphinx).
+.PHONY: docs docs-serve
+
+docs: $(TEST_STAMP)
+	$(BIN)/python docs/_tools/build.py
+
+docs-serve:
+	$(BIN)/python -m http.server --bind 127.0.0.1 --directory docs/_build/html 8000
