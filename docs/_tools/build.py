@@ -38,19 +38,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--reuse-validation", action="store_true",
                     help="keep docs/_build/validation/summary.json when it exists")
     args = ap.parse_args(argv)
+    args.out = args.out.resolve()
     t0 = time.perf_counter()
     site_js.build()
     summary = DOCS / "_build" / "validation" / "summary.json"
     if not (args.reuse_validation and summary.is_file()):
         # exit status 1 means some comparison failed: the pages show which, the build goes on
+        # run from docs/: `python -m` puts the working directory first on sys.path, and the
+        # repository's root would import the source tree rather than the installed mvt
         rc = subprocess.run([sys.executable, "-m", "mvt.validation", "-o",
-                             str(summary.parent)], stdout=subprocess.DEVNULL).returncode
+                             str(summary.parent)], cwd=DOCS, stdout=subprocess.DEVNULL).returncode
         if rc not in (0, 1) or not summary.is_file():
             print(f"docs: python -m mvt.validation failed (exit {rc})", file=sys.stderr)
             return 2
     t1 = time.perf_counter()
     rc = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b",
-                         "html", str(DOCS), str(args.out)]).returncode
+                         "html", str(DOCS), str(args.out)], cwd=DOCS).returncode
     t2 = time.perf_counter()
     if rc:
         return rc
