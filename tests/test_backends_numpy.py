@@ -18,11 +18,13 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import mvt
 from mvt._kernels import _compiled, load
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -220,9 +222,11 @@ def test_match_kernels_match(ref):
 def _run(code: str, **env: str) -> subprocess.CompletedProcess:
     base = {k: v for k, v in os.environ.items()
             if k not in ("MVT_BACKEND", "MVT_PURE_PYTHON", "MVT_REQUIRE_COMPILED")}
-    base["PYTHONPATH"] = str(ROOT)
+    # the mvt under test (a source tree, an editable build or an installed wheel), from a
+    # working directory where no other mvt is found first
+    base["PYTHONPATH"] = str(Path(mvt.__file__).resolve().parents[1])
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          env={**base, **env}, cwd=ROOT, timeout=120)
+                          env={**base, **env}, cwd=tempfile.gettempdir(), timeout=120)
 
 
 # No compiled kernels: every import of mvt._kernels.NAME (but the plain copies) fails, as in
