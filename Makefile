@@ -21,7 +21,7 @@ $(VENV)/.build-deps: $(BIN)/python
 	touch $@
 
 $(VENV)/.dev: $(VENV)/.build-deps pyproject.toml
-	$(INSTALL) '.[dev]'
+	$(INSTALL) '.[dev,coursework]'
 	touch $@
 
 $(VENV)/.lab: $(VENV)/.build-deps pyproject.toml
@@ -52,3 +52,19 @@ lint: $(VENV)/.dev
 
 clean:
 	rm -rf build validation/report .pytest_cache .benchmarks
+
+# Coursework (issue 24, docs/coursework.md): student notebooks and autograder zips from the
+# masters in coursework/, and local grading of a folder of submissions into a CSV. No Docker.
+.PHONY: coursework grade
+COURSEWORK := build/coursework
+
+coursework: $(VENV)/.dev
+	$(BIN)/python coursework/tools.py build --out $(COURSEWORK)
+
+$(COURSEWORK)/build.json: $(VENV)/.dev $(wildcard coursework/*.ipynb) coursework/tools.py
+	$(BIN)/python coursework/tools.py build --out $(COURSEWORK)
+
+grade: $(COURSEWORK)/build.json
+	@test -n "$(SUB)" || { echo "usage: make grade SUB=folder [TIMEOUT=300] [CSV=file]"; exit 2; }
+	$(BIN)/python coursework/tools.py grade "$(SUB)" --autograders $(COURSEWORK)/autograder \
+		--csv "$(or $(CSV),$(COURSEWORK)/grades.csv)" --timeout $(or $(TIMEOUT),300)

@@ -167,7 +167,6 @@ def _run(cmd: list[str], env: dict[str, str], timeout: float, cwd: Path) -> tupl
 
 def _grade_one(submission: str, zip_path: str, out_json: str) -> None:
     """Child process: grade one notebook with otter and write the result as JSON."""
-    import nbformat
     import otter.api
 
     result: dict = {"scores": {}, "possible": {}, "failures": {}, "errors": []}
@@ -182,12 +181,12 @@ def _grade_one(submission: str, zip_path: str, out_json: str) -> None:
     nb = graded.notebook
     code = [c for c in nb.cells if c.cell_type == "code"] if nb is not None else []
     result["ran_to_end"] = bool(code) and all(c.get("execution_count") for c in code)
-    original = nbformat.read(submission, as_version=4)
-    for i, cell in enumerate(code):
+    for cell in code:
         for out in cell.get("outputs", []):
             if out.get("output_type") == "error":
-                result["errors"].append(f"cell {i}: {out.get('ename')}: {out.get('evalue')}")
-    result["cells"] = sum(c.cell_type == "code" for c in original.cells)
+                first = (cell.source.strip().splitlines() or [""])[0][:40]
+                result["errors"].append(
+                    f"{out.get('ename')}: {out.get('evalue')} (in the cell {first!r})")
     Path(out_json).write_text(json.dumps(result))
 
 
@@ -277,7 +276,8 @@ def grade(submissions: str | os.PathLike, autograders: str | os.PathLike = DEFAU
     autograders = Path(autograders)
     known = {p.stem for p in autograders.glob("*.zip")}
     if not known:
-        raise ValueError(f"grade: no autograder zips in {str(autograders)!r}: run `make coursework`")
+        raise ValueError(f"grade: no autograder zips in {str(autograders)!r}: "
+                         "run `make coursework`")
     with tempfile.TemporaryDirectory(prefix="mvt-submissions-") as tmp:
         copy = Path(tmp) / "submissions"
         shutil.copytree(src, copy, symlinks=True)
@@ -362,7 +362,8 @@ def build(out: str | os.PathLike = DEFAULT_OUT, names: list[str] | None = None,
     jobs = jobs or os.cpu_count() or 1
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
         done = dict(zip([m.stem for m in todo],
-                        pool.map(lambda m: _build_one(m, out, env, timeout), todo)))
+                        pool.map(lambda m: _build_one(m, out, env, timeout), todo),
+                        strict=True))
     report_path = out / "build.json"
     report = json.loads(report_path.read_text()) if report_path.is_file() else {}
     report.update(done)

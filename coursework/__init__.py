@@ -1,0 +1,1 @@
+"""Graded assignments for teachers, built and graded with otter-grader (docs/coursework.md)."""
