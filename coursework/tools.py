@@ -212,6 +212,9 @@ def grade_files(tasks: list[tuple[Path, str, float]], autograders: Path, jobs: i
     """
     jobs = jobs or os.cpu_count() or 1
     labels = labels or [str(t[0]) for t in tasks]
+    # The grading processes run in a folder of their own: relative paths would miss.
+    autograders = Path(autograders).resolve()
+    tasks = [(Path(nb).resolve(), a, t) for nb, a, t in tasks]
     work = Path(tempfile.mkdtemp(prefix="mvt-grade-"))
     try:
         env = _child_env(work)
@@ -355,7 +358,7 @@ def build(out: str | os.PathLike = DEFAULT_OUT, names: list[str] | None = None,
     Returns (and writes to ``out/build.json``) per assignment its questions with their points,
     the solution's score and the times taken.
     """
-    out = Path(out)
+    out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     todo = masters(names)
     env = _child_env()

@@ -197,8 +197,9 @@ def graded(built, tmp_path_factory):
 
     def run(key, folder, timeout):
         t0 = time.monotonic()
-        results[key] = tools.grade(folder, out / "autograder", base / f"{key}.csv",
-                                   timeout=timeout, jobs=JOBS)
+        # relative paths, as `make grade SUB=...` passes them
+        results[key] = tools.grade(os.path.relpath(folder), os.path.relpath(out / "autograder"),
+                                   base / f"{key}.csv", timeout=timeout, jobs=JOBS)
         times[key] = time.monotonic() - t0
 
     threads = [threading.Thread(target=run, args=("class", subs, 600.0)),
