@@ -182,6 +182,10 @@ def _grade_one(submission: str, zip_path: str, out_json: str) -> None:
     code = [c for c in nb.cells if c.cell_type == "code"] if nb is not None else []
     result["ran_to_end"] = bool(code) and all(c.get("execution_count") for c in code)
     for cell in code:
+        if re.match(r'\s*(# Initialize Otter|grader\.check\()', cell.source):
+            # otter's own cells: a renamed notebook fails otter.Notebook(...), which does
+            # not matter for grading (the tests run at the end) and is not the student's error
+            continue
         for out in cell.get("outputs", []):
             if out.get("output_type") == "error":
                 first = (cell.source.strip().splitlines() or [""])[0][:40]
