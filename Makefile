@@ -115,3 +115,19 @@ docs: $(TEST_STAMP)
 
 docs-serve:
 	$(BIN)/python -m http.server --bind 127.0.0.1 --directory docs/_build/html 8000
+
+# Coursework (issue 24, docs/coursework.md): student notebooks and autograder zips from the
+# masters in coursework/, and local grading of a folder of submissions into a CSV. No Docker.
+.PHONY: coursework grade
+COURSEWORK := build/coursework
+
+coursework: $(TEST_STAMP)
+	$(BIN)/python coursework/tools.py build --out $(COURSEWORK)
+
+$(COURSEWORK)/build.json: $(TEST_STAMP) $(wildcard coursework/*.ipynb) coursework/tools.py
+	$(BIN)/python coursework/tools.py build --out $(COURSEWORK)
+
+grade: $(COURSEWORK)/build.json
+	@test -n "$(SUB)" || { echo "usage: make grade SUB=folder [TIMEOUT=300] [CSV=file]"; exit 2; }
+	$(BIN)/python coursework/tools.py grade "$(SUB)" --autograders $(COURSEWORK)/autograder \
+		--csv "$(or $(CSV),$(COURSEWORK)/grades.csv)" --timeout $(or $(TIMEOUT),300)
