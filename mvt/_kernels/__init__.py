@@ -35,10 +35,11 @@ import importlib.machinery
 import operator
 import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from types import ModuleType
 
-__all__ = ["BACKEND", "BACKENDS", "SIMD", "get_num_threads", "load", "run_bands",
+__all__ = ["BACKEND", "BACKENDS", "SIMD", "get_num_threads", "load", "num_threads", "run_bands",
            "set_num_threads"]
 
 # the names load() takes
@@ -150,6 +151,9 @@ SIMD: str = _decide_simd()
 # none of its caches, so below ~0.5 ms a band is quicker done in the calling thread.
 _MIN_BAND_NS = 500_000
 _num_threads: int | None = None  # None: the default, decided on first use
+# A per-thread override of _num_threads (num_threads()): the threads of a Dask worker or a
+# thread pool each run their own task, and set_num_threads is process-wide.
+_local = threading.local()
 
 
 def _default_threads() -> int:
@@ -168,7 +172,8 @@ def get_num_threads() -> int:
     """The number of threads a kernel may use for one image.
 
     By default the number of processors this process may run on (``os.sched_getaffinity``),
-    or ``MVT_NUM_THREADS`` if that is set; :func:`set_num_threads` changes it.
+    or ``MVT_NUM_THREADS`` if that is set; :func:`set_num_threads` changes it for the process,
+    :func:`num_threads` for the calling thread within a ``with`` block.
 
     Examples
     --------
@@ -178,10 +183,74 @@ def get_num_threads() -> int:
     1
     >>> _ = mvt.set_num_threads(previous)
     """
+    override = getattr(_local, "n", None)
+    if override is not None:
+        return override
+    return _process_threads()
+
+
+def _process_threads() -> int:
     global _num_threads
     if _num_threads is None:
         _num_threads = _default_threads()
     return _num_threads
+
+
+def _check_threads(n: object, func: str) -> int:
+    if isinstance(n, bool):
+        raise TypeError(f"{func}: argument 'n' must be an integer or None, got bool")
+    try:
+        n = operator.index(n)  # type: ignore[arg-type]
+    except TypeError:
+        raise TypeError(f"{func}: argument 'n' must be an integer or None, "
+                        f"got {type(n).__name__}") from None
+    if n < 1:
+        raise ValueError(f"{func}: argument 'n' must be at least 1, got {n}")
+    return n
+
+
+@contextmanager
+def num_threads(n: int | None) -> Iterator[int]:
+    """Within the ``with`` block, let the kernels use ``n`` threads in *this* thread only.
+
+    :func:`set_num_threads` is process-wide; code that runs several images at once in threads
+    of one process (Dask's threaded scheduler, a distributed worker with several threads, a
+    ``ThreadPoolExecutor``) gives each task one thread this way, so that cores are not
+    oversubscribed, while other threads keep their own setting. Blocks nest; on leaving one
+    the setting before it is restored, also after an exception.
+
+    Parameters
+    ----------
+    n : int or None
+        A positive number of threads, or None for no override (the process-wide number).
+
+    Yields
+    ------
+    int
+        The number in force inside the block.
+
+    Raises
+    ------
+    TypeError
+        If ``n`` is not an integer or None.
+    ValueError
+        If ``n`` is less than 1.
+
+    Examples
+    --------
+    >>> from mvt._kernels import get_num_threads, num_threads
+    >>> with num_threads(1):
+    ...     get_num_threads()
+    1
+    """
+    if n is not None:
+        n = _check_threads(n, "num_threads")
+    before = getattr(_local, "n", None)
+    _local.n = n
+    try:
+        yield get_num_threads()
+    finally:
+        _local.n = before
 
 
 def set_num_threads(n: int | None) -> int:
@@ -196,7 +265,8 @@ def set_num_threads(n: int | None) -> int:
     Returns
     -------
     int
-        The number in force before, so that it can be restored.
+        The process-wide number in force before, so that it can be restored (a
+        :func:`num_threads` block of the calling thread neither changes nor hides it).
 
     Raises
     ------
@@ -215,20 +285,11 @@ def set_num_threads(n: int | None) -> int:
     one thread.
     """
     global _num_threads
-    previous = get_num_threads()
+    previous = _process_threads()
     if n is None:
         _num_threads = _default_threads()
         return previous
-    if isinstance(n, bool):
-        raise TypeError("set_num_threads: argument 'n' must be an integer or None, got bool")
-    try:
-        n = operator.index(n)
-    except TypeError:
-        raise TypeError(f"set_num_threads: argument 'n' must be an integer or None, "
-                        f"got {type(n).__name__}") from None
-    if n < 1:
-        raise ValueError(f"set_num_threads: argument 'n' must be at least 1, got {n}")
-    _num_threads = n
+    _num_threads = _check_threads(n, "set_num_threads")
     return previous
 
 
