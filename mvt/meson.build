@@ -5,7 +5,8 @@ py.install_sources(['__init__.py', '__init__.pyi', '_util.py', '_records.py', 'p
 
 foreach pkg : ['_kernels', 'data', 'validation', 'cameras', 'multiview', 'kernels', 'filters', 'monadic', 'morphology',
                'segmentation', 'features', 'hough', 'matching', 'colour', 'io', 'patterns',
-               'display', 'widgets']
+               'display', 'widgets',
+               'dask']  # dask: mvt.dask (issue 25), needs the dask extra at run time
   subdir(pkg)
 endforeach
 

@@ -55,3 +55,21 @@ def _close_figures():
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+# --- mvt.dask (issue 25): one two-process LocalCluster for the whole session -------------------
+@pytest.fixture(scope="session")
+def dask_client():
+    """A ``distributed.Client`` on two worker processes with one thread each (the dask tests).
+
+    Created once per session; it is the default scheduler while it lives. No dashboard: several
+    sessions share this machine and its ports.
+    """
+    pytest.importorskip("dask")
+    distributed = pytest.importorskip("distributed")
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, memory_limit="2GiB")
+    client = distributed.Client(cluster, set_as_default=True)
+    yield client
+    client.close()
+    cluster.close()

@@ -1,0 +1,2 @@
+py.install_sources(['__init__.py', '_core.py', 'filters.py', 'label.py', 'canny.py'],
+                   subdir: 'mvt/dask')
