@@ -62,13 +62,13 @@ def _close_figures():
 def dask_client():
     """A ``distributed.Client`` on two worker processes with one thread each (the dask tests).
 
-    Created once per session; it is the default scheduler while it lives. No dashboard: several
-    sessions share this machine and its ports.
+    Created once per session; it is the default scheduler while it lives. The dashboard gets a
+    free port: several sessions share this machine.
     """
     pytest.importorskip("dask")
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, memory_limit="2GiB")
+                                       dashboard_address=":0", memory_limit="2GiB")
     client = distributed.Client(cluster, set_as_default=True)
     yield client
     client.close()

@@ -10,7 +10,11 @@ arrays (a NumPy array is wrapped) and return dask arrays or dataframes:
 - pixel-wise and global-statistic operations: :func:`imono`, :func:`igamma`,
   :func:`istretch`, :func:`inormhist` (an exact global histogram);
 - global steps: :func:`ilabel` (the in-memory labels and parents across chunks),
-  :func:`iblobs` (a dask dataframe of blob features);
+  :func:`iblobs` (a dask dataframe of blob features), :func:`icanny` (global hysteresis);
+- zarr in and out with writes aligned to the store's chunks/shards (:func:`from_zarr`,
+  :func:`to_zarr`); collections of frames (:func:`frames`, :func:`map_frames`,
+  :func:`blob_table`, with a table of the frames that failed); :func:`compute` with a progress
+  bar.
 
 Inside every task mvt's kernels run one thread (:func:`num_threads`), so that a Dask worker's
 threads do not oversubscribe its cores; :func:`mvt.set_num_threads` stays process-wide.
@@ -44,8 +48,22 @@ from .filters import (
     ivar,
     iwindow,
 )
+from .io import (
+    FrameRef,
+    FrameResults,
+    Frames,
+    blob_table,
+    compute,
+    frames,
+    from_zarr,
+    map_frames,
+    read_frame,
+    to_zarr,
+)
 from .label import LabelPlan, Labels, iblobs, ilabel
 
-__all__ = ["LabelPlan", "Labels", "iblobs", "icanny", "iclose", "igamma", "ilabel", "ilaplace",
+__all__ = ["FrameRef", "FrameResults", "Frames", "LabelPlan", "Labels", "blob_table", "compute",
+           "frames", "from_zarr", "iblobs", "icanny", "iclose", "igamma", "ilabel", "ilaplace",
            "imono", "imorph", "inormhist", "iopen", "irank", "ismooth", "isobel", "istretch",
-           "ivar", "iwindow", "merge_small_chunks", "num_threads"]
+           "ivar", "iwindow", "map_frames", "merge_small_chunks", "num_threads", "read_frame",
+           "to_zarr"]
