@@ -73,3 +73,12 @@ def dask_client():
     yield client
     client.close()
     cluster.close()
+
+
+@pytest.fixture
+def dask_threads():
+    """Dask's threaded scheduler for one test (the wide chunking matrices: a task costs ~10 ms
+    on a busy distributed cluster here, a thread ~0.1 ms), even while dask_client lives."""
+    dask = pytest.importorskip("dask")
+    with dask.config.set(scheduler="threads"):
+        yield

@@ -1,8 +1,9 @@
 """mvt.dask's neighbourhood and pixel-wise operations against the in-memory functions.
 
 Random, uneven chunkings with chunks smaller than the ghost zone (and a last chunk smaller),
-every edge mode including 'wrap', on a two-process LocalCluster with one thread per worker.
-Filters and selections must be bit for bit equal.
+every edge mode including 'wrap'. The wide matrices run on dask's threaded scheduler; one
+chunking of every operation family runs on the two-process LocalCluster with one thread per
+worker (test_on_cluster). Filters and selections must be bit for bit equal.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ da = pytest.importorskip("dask.array")
 import mvt  # noqa: E402
 import mvt.dask as md  # noqa: E402
 
-pytestmark = pytest.mark.usefixtures("dask_client")
+pytestmark = pytest.mark.usefixtures("dask_threads")
 
 # (rows, cols): uneven, with chunks of 1 and 2 pixels (smaller than every ghost zone tested),
 # a last chunk smaller than the ghost zone, and at least 3x3 blocks
@@ -145,3 +146,19 @@ def test_merge_small_chunks():
     assert md.merge_small_chunks((9, 1, 14, 2, 10, 1), 4) == (9, 15, 13)
     assert md.merge_small_chunks((2, 2, 2), 8) == (6,)
     assert md.merge_small_chunks((5, 5), 5) == (5, 5)
+
+
+def test_on_cluster(dask_client):
+    import dask
+
+    with dask.config.set(scheduler=dask_client.get):  # the cluster, not the threads
+        a = _image(np.uint8, seed=7)
+        x = da.from_array(a, chunks=CHUNKINGS[0])
+        got = dask.compute(md.ismooth(x, 1.5), md.imorph(x, mvt.kcircle(2), "max", "wrap"),
+                           md.iopen(x, np.ones((3, 3)), edge="none"),
+                           md.irank(x, 4, np.ones((3, 3))), md.inormhist(x), md.isobel(x))
+        want = (mvt.ismooth(a, 1.5), mvt.imorph(a, mvt.kcircle(2), "max", "wrap"),
+                mvt.iopen(a, np.ones((3, 3)), edge="none"), mvt.irank(a, 4, np.ones((3, 3))),
+                mvt.inormhist(a), mvt.isobel(a))
+        for g, w in zip(got, want, strict=True):
+            _assert_same(g, w)

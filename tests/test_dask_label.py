@@ -2,7 +2,8 @@
 
 Objects spanning three or more chunks, diagonal contacts exactly at chunk corners, empty
 (constant) chunks, every value level, 4 and 8 connectivity, and a hypothesis search over
-chunk shapes; on the two-process LocalCluster with one thread per worker.
+chunk shapes. The matrices run on dask's threaded scheduler, the scene once more on the
+two-process LocalCluster with one thread per worker (test_scene_on_cluster).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from hypothesis import strategies as st  # noqa: E402
 import mvt  # noqa: E402
 import mvt.dask as md  # noqa: E402
 
-pytestmark = pytest.mark.usefixtures("dask_client")
+pytestmark = pytest.mark.usefixtures("dask_threads")
 
 
 def _scene() -> np.ndarray:
@@ -68,6 +69,19 @@ def test_scene(connect, chunks):
     a = _scene()
     _check_labels(a, chunks, connect)
     _check_blobs(a, chunks, connect)
+
+
+def test_scene_on_cluster(dask_client):
+    import dask
+
+    with dask.config.set(scheduler=dask_client.get):
+        a = _scene()
+        _check_labels(a, (5, 7), 8)
+        _check_blobs(a, 8, 4)
+        e = np.zeros((40, 44))
+        e[5:35, 6:38] = np.linspace(0.2, 1, 32)[None, :]   # a fading edge over many chunks
+        got = md.icanny(da.from_array(e, chunks=(14, 15)), 1, 0.5, 0.05).compute()
+        np.testing.assert_array_equal(got, mvt.icanny(e, 1, 0.5, 0.05))
 
 
 def test_scene_filters_and_greyscale():

@@ -60,3 +60,33 @@ def test_nesting_restores_and_set_num_threads_is_process_wide():
 def test_bad_thread_counts(bad, exc):
     with pytest.raises(exc, match="num_threads: argument 'n'"), num_threads(bad):
         pass
+
+
+def _threads_in_task(block):
+    import numpy as np
+
+    return np.full(block.shape, get_num_threads())
+
+
+def test_mvt_dask_tasks_run_one_kernel_thread(dask_client):
+    """Inside mvt.dask's tasks mvt's kernels get one thread, on the threaded scheduler (while
+    the calling thread keeps its own setting) and on the distributed workers."""
+    dask = pytest.importorskip("dask")
+    da = pytest.importorskip("dask.array")
+    from mvt.dask._core import blockwise_apply
+
+    previous = mvt.set_num_threads(4)
+    try:
+        x = da.zeros((8, 8), chunks=2)
+        seen = blockwise_apply(x, _threads_in_task, int)
+        with dask.config.set(scheduler="threads", num_workers=4):
+            assert set(seen.compute().ravel()) == {1}
+        assert get_num_threads() == 4
+        with dask.config.set(scheduler=dask_client.get):
+            assert set(seen.compute().ravel()) == {1}
+        # without the wrapper a task sees the process-wide number (here: this process's 4)
+        plain = x.map_blocks(_threads_in_task, dtype=int)
+        with dask.config.set(scheduler="threads"):
+            assert set(plain.compute().ravel()) == {4}
+    finally:
+        mvt.set_num_threads(previous)
