@@ -14,6 +14,7 @@ import pytest
 
 import mvt
 from mvt import _kernels
+from mvt.data import path as data_path
 from mvt._records import RecordArray
 from mvt._util import (
     check_choice,
@@ -24,7 +25,6 @@ from mvt._util import (
     new_image,
     round_half_away,
 )
-from mvt.data import path as data_path
 from mvt.io import FormatError, atomic_write
 
 
