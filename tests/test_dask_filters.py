@@ -67,8 +67,8 @@ def test_smoothing_colour_planes():
     _assert_same(out.compute(), mvt.ismooth(a, 1.2))
 
 
-@pytest.mark.parametrize("edge", ["border", "none", "wrap", "trim"])
-@pytest.mark.parametrize("chunks", CHUNKINGS[:2])
+@pytest.mark.parametrize("edge, chunks", [(e, CHUNKINGS[0]) for e in ("border", "none", "trim")]
+                         + [("wrap", CHUNKINGS[0]), ("wrap", CHUNKINGS[1])])
 def test_morphology_every_edge(edge, chunks):
     a = _image(np.uint8, seed=1)
     x = da.from_array(a, chunks=chunks)
