@@ -415,7 +415,8 @@ def map_frames(func: Callable[[np.ndarray], Any], source: Any, batch: int = 100,
     >>> import numpy as np, tempfile, os, mvt, mvt.dask
     >>> path = os.path.join(tempfile.mkdtemp(), "v.y4m")
     >>> _ = mvt.yuvwrite(path, [np.full((4, 6), k, np.uint8) for k in range(5)], chroma="mono")
-    >>> res, err = mvt.dask.compute(*mvt.dask.map_frames(np.mean, path, batch=2))
+    >>> res, err = mvt.dask.compute(*mvt.dask.map_frames(np.mean, path, batch=2),
+    ...                             progress=False)
     >>> res.value.tolist(), len(err)
     ([0.0, 1.0, 2.0, 3.0, 4.0], 0)
     """
@@ -463,9 +464,10 @@ def blob_table(source: Any, prepare: Callable[[np.ndarray], np.ndarray] | None =
     >>> ims = [np.zeros((8, 8), np.uint8) for _ in range(3)]
     >>> for k, im in enumerate(ims): im[1:3, 1:2 + k] = 255
     >>> _ = mvt.yuvwrite(path, ims, chroma="mono")
-    >>> blobs, errors = mvt.dask.compute(*mvt.dask.blob_table(path, batch=2, touch=False))
+    >>> result = mvt.dask.blob_table(path, batch=2, touch=False)
+    >>> blobs, errors = mvt.dask.compute(*result, progress=False)
     >>> blobs.frame.tolist(), blobs.area.tolist()
-    [0, 1, 2], [2.0, 4.0, 6.0]
+    ([0, 1, 2], [2.0, 4.0, 6.0])
     """
     import functools
 
@@ -483,7 +485,8 @@ def compute(*args: Any, progress: bool = True) -> tuple[Any, ...]:
 
     With a ``distributed.Client`` active, its progress bar (a widget in Jupyter, text in a
     terminal; the client's ``dashboard_link`` shows the rest); otherwise dask's
-    ``ProgressBar`` for the local schedulers. ``progress=False``: no bar.
+    ``ProgressBar`` for the local schedulers. The bar is the only output (on stdout);
+    ``progress=False``: none.
 
     Examples
     --------
