@@ -22,10 +22,17 @@ import numpy as np
 
 
 def _field_block(block: np.ndarray, block_info: dict | None = None) -> np.ndarray:
+    """Grey discs on a 97 x 89 grid (not aligned with any chunking) with radii varying by
+    cell, joined by thin bars along every 5th grid row: regions cross every seam, and the
+    bars run across the whole image. Integer arithmetic only, so making a block costs little
+    next to labelling it."""
     (y0, y1), (x0, x1) = block_info[None]["array-location"]
-    y, x = np.mgrid[y0:y1, x0:x1].astype(np.float64)
-    f = np.sin(x / 37.0) * np.cos(y / 29.0) + 0.5 * np.sin((x + 2 * y) / 113.0)
-    return np.clip(128 + 100 * f, 0, 255).astype(np.uint8)
+    y = np.arange(y0, y1, dtype=np.int64)[:, None]
+    x = np.arange(x0, x1, dtype=np.int64)[None, :]
+    r = 20 + (x // 97 * 7 + y // 89 * 13) % 25
+    disc = (x % 97 - 48) ** 2 + (y % 89 - 44) ** 2 <= r * r
+    bar = ((y // 89) % 5 == 0) & (np.abs(y % 89 - 44) <= 1)
+    return np.where(disc | bar, 200, 60).astype(np.uint8)
 
 
 def _peak_rss_mib() -> float:

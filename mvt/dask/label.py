@@ -96,7 +96,9 @@ def _summary(block: np.ndarray, connect: int, r0: int, c0: int, width: int,
     first = (r0 + idx // w) * width + (c0 + idx % w)
     inner = pa > 0  # pairs (0, label) are the block's border, not necessarily the image's
     a, b = pa[inner], pb[inner]
-    pairs = np.unique(np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1), axis=0)
+    # distinct pairs by one int64 key (a 1-D sort: several times faster than unique rows)
+    key = np.unique(np.minimum(a, b) * (n + 1) + np.maximum(a, b))
+    pairs = np.stack([key // (n + 1), key % (n + 1)], axis=1)
     return {
         "n": n, "first": first.astype(np.int64),
         "value": block.ravel()[idx].astype(np.float64),
