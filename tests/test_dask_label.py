@@ -154,3 +154,9 @@ def test_hypothesis_chunk_shapes(case):
     a, chunks, connect = case
     _check_labels(a, chunks, connect)
     _check_blobs(a, chunks, connect)
+
+
+def test_a_block_too_large_for_int32_labels_is_refused():
+    big = da.zeros((2**16, 2**15 + 1), np.uint8, chunks=-1)   # one block of 2**31 + 2**16 pixels
+    with pytest.raises(ValueError, match="ilabel: argument 'im' has a block of 2\\*\\*31"):
+        md.ilabel(big)

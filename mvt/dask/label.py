@@ -218,7 +218,7 @@ def _relabel(block: np.ndarray, connect: int, table: np.ndarray) -> np.ndarray:
 def _check(im: Any, connect: Any, func: str) -> tuple[da.Array, int]:
     im = as_dask_image(im, func, ndim=(2,))
     connect = _check_connect(connect, func)
-    if any(c >= 2**31 - 1 for c in (max(im.chunks[0]) * max(im.chunks[1]),)):
+    if max(im.chunks[0]) * max(im.chunks[1]) >= 2**31 - 1:  # the kernel's int32 labels
         raise ValueError(f"{func}: argument 'im' has a block of 2**31 pixels or more; "
                          "rechunk it into smaller blocks")
     if im.size == 0:
