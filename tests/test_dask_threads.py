@@ -90,3 +90,15 @@ def test_mvt_dask_tasks_run_one_kernel_thread(dask_client):
             assert set(plain.compute().ravel()) == {4}
     finally:
         mvt.set_num_threads(previous)
+
+
+def test_import_mvt_does_not_import_dask():
+    import pathlib
+    import subprocess
+    import sys
+
+    code = ("import sys, mvt; mvt.ilabel; mvt.ismooth; mvt.get_num_threads(); "
+            "assert not any(m == 'dask' or m.startswith('dask.') for m in sys.modules), "
+            "'dask imported'; assert 'mvt.dask' not in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True,
+                   cwd=pathlib.Path(__file__).resolve().parents[1])
