@@ -10,6 +10,17 @@ is embedded in the graph), and reports the wall time of ``ilabel`` (plan + the l
 reduced to its maximum), of the pipeline ``ismooth -> > -> iblobs`` (to the blob table), and the
 peak resident memory of each worker process. With ``--dask-image`` and dask-image installed it
 also times ``dask_image.ndmeasure.label`` on the same blocks.
+
+Measured here (2026-12-18, 2 cores shared with six other sessions, load average 10-14, this
+run at nice 10, so the workers got a fraction of a core each; connect=8):
+
+- 16384^2, 1024 blocks of 512^2, 2 workers: ilabel 354 s (plan 199 s), 24,980 regions, peak
+  worker RSS 268 MiB; smooth+threshold+iblobs 427 s, 31,124 blobs, peak RSS 308 MiB.
+- 8192^2, 256 blocks: 1 worker ilabel 46 s, pipeline 98 s (peak RSS 235 MiB); 2 workers
+  ilabel 36 s, pipeline 42 s (peak RSS 287 MiB).
+- 4096^2, 64 blocks, synchronous scheduler in one process: plan 2.1 s + label image 1.4 s,
+  against 0.43 s for mvt.ilabel in memory (the same labels).
+- dask-image is not installed here: no comparison.
 """
 
 from __future__ import annotations
