@@ -61,3 +61,30 @@ def _close_figures():
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+# --- mvt.dask (issue 25): one two-process LocalCluster for the whole session -------------------
+@pytest.fixture(scope="session")
+def dask_client():
+    """A ``distributed.Client`` on two worker processes with one thread each (the dask tests).
+
+    Created once per session; it is the default scheduler while it lives. The dashboard gets a
+    free port: several sessions share this machine.
+    """
+    pytest.importorskip("dask")
+    distributed = pytest.importorskip("distributed")
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0", memory_limit="2GiB")
+    client = distributed.Client(cluster, set_as_default=True)
+    yield client
+    client.close()
+    cluster.close()
+
+
+@pytest.fixture
+def dask_threads():
+    """Dask's threaded scheduler for one test (the wide chunking matrices: a task costs ~10 ms
+    on a busy distributed cluster here, a thread ~0.1 ms), even while dask_client lives."""
+    dask = pytest.importorskip("dask")
+    with dask.config.set(scheduler="threads"):
+        yield
