@@ -14,7 +14,6 @@ import pytest
 
 import mvt
 from mvt import _kernels
-from mvt.data import path as data_path
 from mvt._records import RecordArray
 from mvt._util import (
     check_choice,
@@ -25,6 +24,7 @@ from mvt._util import (
     new_image,
     round_half_away,
 )
+from mvt.data import path as data_path
 from mvt.io import FormatError, atomic_write
 
 
@@ -188,7 +188,7 @@ def test_validation_report_files(tmp_path):
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert [s["function"] for s in summary] == ["f", "g"]
     assert set(summary[0]) == {"function", "reference", "input", "max_error", "tolerance",
-                               "passed", "intended_difference"}
+                               "passed", "intended_difference", "kind", "tests"}
     assert summary[0]["passed"] is False and summary[1]["intended_difference"] == "documented"
     page = (tmp_path / "index.html").read_text()
     assert "FAIL" in page and "documented" in page and "2 comparisons, 1 passed, 1 failed" in page

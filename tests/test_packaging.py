@@ -32,8 +32,12 @@ def _meson_listed(folder: Path) -> set[str]:
                          ids=lambda p: str(p.relative_to(ROOT)))
 def test_every_python_file_is_listed_in_meson_build(folder):
     # A .py missing from meson.build is missing from wheels and editable installs.
-    present = {p.name for p in folder.iterdir() if p.suffix in (".py", ".pyi")}
-    listed = _meson_listed(folder)
+    # the kernels' plain copies NAME_py.py and _builds.py are written by the build, never sources
+    def built(name: str) -> bool:
+        return folder.name == "_kernels" and (name.endswith("_py.py") or name == "_builds.py")
+
+    present = {p.name for p in folder.iterdir() if p.suffix in (".py", ".pyi") and not built(p.name)}
+    listed = {name for name in _meson_listed(folder) if not built(name)}
     assert present - listed == set(), f"add these to {folder / 'meson.build'}"
     assert listed - present == set(), f"{folder / 'meson.build'} lists missing files"
 
