@@ -36,7 +36,8 @@ def test_every_python_file_is_listed_in_meson_build(folder):
     def built(name: str) -> bool:
         return folder.name == "_kernels" and (name.endswith("_py.py") or name == "_builds.py")
 
-    present = {p.name for p in folder.iterdir() if p.suffix in (".py", ".pyi") and not built(p.name)}
+    present = {p.name for p in folder.iterdir()
+               if p.suffix in (".py", ".pyi") and not built(p.name)}
     listed = {name for name in _meson_listed(folder) if not built(name)}
     assert present - listed == set(), f"add these to {folder / 'meson.build'}"
     assert listed - present == set(), f"{folder / 'meson.build'} lists missing files"

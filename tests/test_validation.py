@@ -7,6 +7,7 @@ from __future__ import annotations
 import ast
 import functools
 import json
+import os
 import re
 import subprocess
 import sys
@@ -53,8 +54,12 @@ def test_validation_check(key):
 
 def test_python_m_mvt_validation_writes_its_report_where_asked(tmp_path):
     # run as a user would, from a folder of their own, against the mvt that is installed
+    import mvt
+
+    # the mvt under test (installed, editable or a source tree), whatever the working directory
+    env = dict(os.environ, PYTHONPATH=str(Path(mvt.__file__).resolve().parents[1]))
     out = subprocess.run([sys.executable, "-m", "mvt.validation", "-k", "kernels.", "-o", "rep"],
-                         cwd=tmp_path, capture_output=True, text=True, timeout=300)
+                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stdout + out.stderr
     assert re.search(r"^\d+ passed, 0 failed: report in rep/index.html \(", out.stdout, re.M), (
         out.stdout)
