@@ -31,5 +31,16 @@ if use_pythran
   )
 endif
 
+# issue 26, -Dsanitize=address,undefined (make sanitize, docs/security.md): what -Db_sanitize does,
+# plus float-cast-overflow (gcc's "undefined" leaves it out; it catches a NaN turned into an
+# index) and frame pointers for whole stack traces. A project option rather than b_sanitize
+# itself, whose type and values differ between meson versions and which cannot add the two.
+if have_cpp and get_option('sanitize') != ''
+  sanitize_args = ['-fsanitize=' + get_option('sanitize'), '-fsanitize=float-cast-overflow',
+                   '-fno-omit-frame-pointer']
+  add_project_arguments(sanitize_args, language: 'cpp')
+  add_project_link_arguments(sanitize_args, language: 'cpp')
+endif
+
 subdir('mvt')
 summary({'pythran kernels': use_pythran}, section: 'mvt')

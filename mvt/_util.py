@@ -10,6 +10,7 @@ import dataclasses
 import logging
 import math
 import numbers
+import os
 from collections.abc import Iterable
 from typing import Any
 
@@ -91,6 +92,12 @@ def check_array(
                         f"got {describe(arr)}")
     if shape is not None and arr.shape != tuple(shape):
         raise ValueError(f"{func}: argument {name!r} must be {what}, got {describe(arr)}")
+    if not arr.dtype.isnative:
+        # The same values in native byte order: code that maps dtypes onto the kernels' own
+        # (np.dtype('>f8') != np.float64) would otherwise take a byte-swapped float64 for
+        # another dtype (imorph rounded it to float32, cut int64 to int32), and results would
+        # come back byte-swapped.
+        arr = arr.astype(arr.dtype.newbyteorder("="))
     if dtype is not None:
         arr = arr.astype(dtype)
     if finite and not np.all(np.isfinite(arr)):
@@ -195,11 +202,15 @@ def new_image(shape: tuple[int, ...], dtype: Any = np.float64, *, zero: bool = F
     528 page faults instead of 17 (imono of a 2048x2048 uint8 image, two threads: 6.0-6.8 ->
     4.8-5.6 ms). The aligned array is then a view of one 2 MiB longer (its ``base``), whose
     margin is never touched.
+
+    ``MVT_NO_ALIGN_MARGIN=1`` (set by ``make sanitize``) turns the margin off: a kernel that ran
+    past the end of its output would land in the margin, where AddressSanitizer cannot see it.
     """
     dtype = np.dtype(dtype)
     n = math.prod(shape)
     alloc = np.zeros if zero else np.empty
-    if n * dtype.itemsize < _FRESH_BYTES:
+    if n * dtype.itemsize < _FRESH_BYTES or os.environ.get("MVT_NO_ALIGN_MARGIN", "") not in (
+            "", "0"):
         return alloc(shape, dtype)
     buf = alloc(n + _HUGE_PAGE // dtype.itemsize, dtype)
     skip = (-buf.ctypes.data % _HUGE_PAGE) // dtype.itemsize

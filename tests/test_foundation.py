@@ -80,12 +80,25 @@ def test_new_image_small_is_numpys():
     assert z.dtype == np.float64 and z.flags.owndata and not z.any()
 
 
+def test_new_image_margin_off_for_sanitizers(monkeypatch):
+    # issue 26: with the margin, an overrun of the result lands in memory ASan thinks is valid
+    from mvt import _util
+
+    monkeypatch.setattr(_util, "_FRESH_BYTES", 1 << 10)
+    monkeypatch.setenv("MVT_NO_ALIGN_MARGIN", "1")
+    a = new_image((64, 64), np.float64)
+    assert a.flags.owndata and a.base is None and a.shape == (64, 64)
+    monkeypatch.setenv("MVT_NO_ALIGN_MARGIN", "0")
+    assert new_image((64, 64), np.float64).base is not None
+
+
 @pytest.mark.parametrize("shape, dtype", [((2048, 2048), np.float64), ((1030, 1029, 3), np.uint8),
                                           ((4096, 1025), np.float32)])
 @pytest.mark.parametrize("zero", [False, True])
 def test_new_image_large_starts_on_a_huge_page(monkeypatch, shape, dtype, zero):
     from mvt import _util
 
+    monkeypatch.delenv("MVT_NO_ALIGN_MARGIN", raising=False)   # make sanitize sets it
     if np.prod(shape) * np.dtype(dtype).itemsize < _util._FRESH_BYTES:
         monkeypatch.setattr(_util, "_FRESH_BYTES", 1 << 20)   # keep the test small
     a = new_image(shape, dtype, zero=zero)
