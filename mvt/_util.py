@@ -19,6 +19,7 @@ import numpy as np
 log = logging.getLogger("mvt")
 
 __all__ = [
+    "as_array",
     "as_float",
     "check_array",
     "check_choice",
@@ -45,6 +46,16 @@ def describe(x: Any) -> str:
     if isinstance(x, numbers.Number) or x is None:
         return repr(x)
     return f"a {type(x).__name__}"
+
+
+def as_array(x: Any, func: str, name: str) -> np.ndarray:
+    """``np.asarray(x)``, but a ragged nested sequence (which NumPy refuses with a message that
+    names neither function nor argument) raises a TypeError that names both."""
+    try:
+        return np.asarray(x)
+    except (ValueError, TypeError) as e:
+        raise TypeError(f"{func}: argument {name!r} must be an array, got {describe(x)} ({e})"
+                        ) from None
 
 
 def check_array(
@@ -86,7 +97,11 @@ def check_array(
     """
     if x is None or isinstance(x, (str, bytes, dict, set)):
         raise TypeError(f"{func}: argument {name!r} must be {what}, got {describe(x)}")
-    arr = np.asarray(x)
+    try:
+        arr = np.asarray(x)
+    except (ValueError, TypeError) as e:    # ragged nested lists: NumPy's message names neither
+        raise TypeError(f"{func}: argument {name!r} must be {what}, got {describe(x)} ({e})"
+                        ) from None
     if arr.dtype.kind not in kinds:
         raise TypeError(f"{func}: argument {name!r} must be {what} of real numbers, "
                         f"got {describe(arr)}")

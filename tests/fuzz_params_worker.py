@@ -249,8 +249,11 @@ class Worker:
         func = case["func"]
         problems: list[str] = []
         files: list = []
-        ref_args = _materialise(case["args"], "C", self.mvt, files)
-        ref_kwargs = _materialise(case["kwargs"], "C", self.mvt, files)
+        try:
+            ref_args = _materialise(case["args"], "C", self.mvt, files)
+            ref_kwargs = _materialise(case["kwargs"], "C", self.mvt, files)
+        except (TypeError, ValueError):
+            return ["__invalid__"]        # a Call on drawn inputs refused them: not a case
         ref = self.outcome(func, ref_args, ref_kwargs, "C", files)
         files.clear()
 

@@ -24,7 +24,8 @@ Not fuzzed here, and why:
   ``houghshow``, ``houghoverlay``, ``markfeatures``, ``epiline``, ``gcamera`` (draw on screen or
   into a matplotlib figure; their arrays are validated by the same helpers, and the figures
   cannot be compared bit for bit); ``iroi`` without ``corners`` (interactive).
-- ``klaplace``, ``pulnix``, ``get_num_threads`` (no parameters), ``BACKEND``, ``SIMD``
+- ``klaplace``, ``pulnix``, ``get_num_threads`` (no parameters), ``set_num_threads`` (state:
+  it returns the previous setting; tests/test_kernels.py covers it), ``BACKEND``, ``SIMD``
   (strings), ``FormatError`` (an exception class), ``CameraParams``, ``HarrisParams``,
   ``HoughParams`` (frozen records of parameters, fuzzed through ``iharris``, ``ihough`` and the
   camera functions that take them).
@@ -43,7 +44,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fuzz_params_worker import Arr, Call, TmpFile
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -62,8 +63,8 @@ HERE = Path(__file__).resolve().parent
 EXCLUDED = {
     "loadpgm", "loadppm", "loadinr", "yuvopen", "yuvread", "webcam", "pnmfilt", "firewire", "xv",
     "idisp", "idisp2", "houghshow", "houghoverlay", "markfeatures", "epiline", "gcamera",
-    "klaplace", "pulnix", "get_num_threads", "BACKEND", "SIMD", "FormatError", "CameraParams",
-    "HarrisParams", "HoughParams",
+    "klaplace", "pulnix", "get_num_threads", "set_num_threads", "BACKEND", "SIMD", "FormatError",
+    "CameraParams", "HarrisParams", "HoughParams",
 }
 
 
@@ -181,12 +182,13 @@ def arrays(shape_st, dtype_st=any_dtype, *, finite: bool = False, lo=None, hi=No
         dtype = np.dtype(draw(dtype_st))
         shape = draw(shape_st)
         if lo is not None and dtype.kind in "iuf":
-            elements = st.floats(lo, hi, width=32 if dtype.kind == "f" and dtype.itemsize <= 4
-                                 else 64) if dtype.kind == "f" else st.integers(
-                max(int(lo), int(np.iinfo(dtype).min)), min(int(hi), int(np.iinfo(dtype).max)))
-            if dtype.itemsize == 2 and dtype.kind == "f":
-                elements = st.floats(lo, min(hi, 60000), width=16)
-            a = draw(hnp.arrays(dtype, shape, elements=elements))
+            # values in [lo, hi], drawn as float64 or int64 and converted (float16 may round)
+            if dtype.kind == "f":
+                a = draw(hnp.arrays(np.float64, shape, elements=st.floats(lo, hi))).astype(dtype)
+            else:
+                info = np.iinfo(dtype)
+                a = draw(hnp.arrays(np.int64, shape, elements=st.integers(
+                    max(int(lo), int(info.min)), min(int(hi), int(info.max))))).astype(dtype)
         elif finite and dtype.kind in "fc":
             a = draw(hnp.arrays(dtype, shape, elements={"allow_nan": False,
                                                          "allow_infinity": False}))
@@ -476,8 +478,6 @@ CASES: dict[str, tuple] = {
                       chroma=maybe(st.sampled_from(["420jpeg", "444", "422", "mono", "x"])),
                       fps=maybe(st.floats(-1, 100)),
                       interlace=maybe(st.sampled_from(["p", "t", "b", "m", "x"]))), {}),
-    # threads
-    "set_num_threads": (call(maybe(st.one_of(st.none(), st.integers(-2, 64)))), {}),
 }
 
 
@@ -514,6 +514,7 @@ def test_fuzz_params(name, worker):
                                "dtype": options.get("dtype"),
                                "rtol": options.get("rtol", 1e-12),
                                "backends": options.get("backends", True) and _small(args)})
+        assume(problems != ["__invalid__"])
         assert not problems, f"{name}(*{args!r}, **{kwargs!r}):\n" + "\n".join(problems)
 
     run()
@@ -534,3 +535,51 @@ def test_byte_swapped_input_keeps_its_values_and_gives_a_native_result(func, val
     got = func(a)
     assert got.dtype == np.dtype(dtype).newbyteorder("=") and got.dtype.isnative
     np.testing.assert_array_equal(got, np.array(values, dtype=dtype[1:]))
+
+
+RAGGED = [1, [2]]
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: mvt.homtrans(RAGGED, np.zeros((1, 2))), "homtrans"),
+    (lambda: mvt.blackbody(RAGGED, 5000), "blackbody"),
+    (lambda: mvt.yuv2rgb(np.zeros((2, 2), np.uint8), RAGGED, RAGGED), "yuv2rgb"),
+    (lambda: mvt.rgb2xyz(RAGGED), "rgb2xyz"),
+    (lambda: mvt.ihough_xy(np.zeros((1, 2)), [0, RAGGED], 4), "ihough_xy"),
+    (lambda: mvt.ihist(np.zeros((2, 2)), range=(0.0, RAGGED)), "ihist"),
+    (lambda: mvt.kcircle(RAGGED), "kcircle"),
+    (lambda: mvt.iblobs(np.zeros((2, 2), bool), area=RAGGED), "iblobs"),
+])
+def test_ragged_lists_are_refused_naming_the_function(call, name):
+    # found by test_fuzz_params: NumPy's "setting an array element with a sequence" came
+    # through, naming neither the function nor the argument
+    with pytest.raises((TypeError, ValueError), match=f"^{name}: argument"):
+        call()
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: mvt.kcircle(0.0, 10**20), "kcircle: argument 'w' must be <="),
+    (lambda: mvt.kgauss(1e300), "kgauss: argument 'w' must be <="),
+    (lambda: mvt.kdog(1, 2, 10**12), "kdog: argument 'w' must be <="),
+    (lambda: mvt.ihough_xy(np.zeros((0, 2)), (0, 1), 10**20), "ihough_xy: an accumulator"),
+    (lambda: mvt.ihough(np.ones((4, 4)), Nd=10**10, Nth=10**10), "ihough: an accumulator"),
+])
+def test_huge_sizes_are_refused_naming_the_function(call, name):
+    # found by test_fuzz_params: NumPy's "Maximum allowed size exceeded", naming no function
+    with pytest.raises(ValueError, match=f"^{name}"):
+        call()
+
+
+@pytest.mark.parametrize("sigma", [1e-300, 1e-80, 1e100])
+def test_klog_sigma_beyond_float64_is_a_value_error(sigma):
+    # found by test_fuzz_params: ZeroDivisionError (sigma**4 underflowed) or OverflowError
+    with pytest.raises(ValueError, match="^klog: argument 'sigma'"):
+        mvt.klog(sigma, 2)
+
+
+def test_trainseg_errors_name_trainseg():
+    # found by test_fuzz_params: the messages named the helper rgmap_add
+    with pytest.raises(ValueError, match="^trainseg: argument 'rgb'"):
+        mvt.trainseg(np.zeros((0, 0, 3)), np.zeros((0, 2)))
+    with pytest.raises(ValueError, match="^trainseg: argument 'pixels'"):
+        mvt.trainseg(np.ones((2, 2, 3)), [[5, 5]])

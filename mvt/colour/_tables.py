@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from .._util import as_array, describe
 from ..data import path as data_path
-from .._util import describe
 
 __all__ = ["astm_g173", "check_wavelengths", "cie1931", "readonly", "to_nm"]
 
@@ -38,7 +38,7 @@ def check_wavelengths(lam: Any, func: str, name: str = "lam", *, table: bool = T
     if lam is None or isinstance(lam, (str, bytes, dict, set)):
         raise TypeError(f"{func}: argument {name!r} must be a wavelength in metres (a real number "
                         f"or array), got {describe(lam)}")
-    arr = np.asarray(lam)
+    arr = as_array(lam, func, name)
     if arr.dtype.kind not in "iuf":
         raise TypeError(f"{func}: argument {name!r} must be a wavelength in metres (a real number "
                         f"or array), got {describe(arr)}")

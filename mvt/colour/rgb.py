@@ -13,7 +13,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import describe
+from .._util import as_array, describe
 
 __all__ = ["RGB709_TO_XYZ", "XYZ", "rgb2xyz"]
 
@@ -50,7 +50,7 @@ class XYZ(NamedTuple):
 def _as_real(x: Any, name: str) -> np.ndarray:
     if x is None or isinstance(x, (str, bytes, dict, set)):
         raise TypeError(f"rgb2xyz: argument {name!r} must be a real array, got {describe(x)}")
-    arr = np.asarray(x)
+    arr = as_array(x, "rgb2xyz", name)
     if arr.dtype.kind not in "biuf":
         raise TypeError(f"rgb2xyz: argument {name!r} must be a real array, got {describe(arr)}")
     return np.asarray(arr, dtype=np.float64)

@@ -13,7 +13,7 @@ import numpy as np
 
 from .._kernels import BACKENDS
 from .._records import RecordArray
-from .._util import check_choice, check_image, check_real, describe, log
+from .._util import as_array, check_choice, check_image, check_real, describe, log
 from .moments import _ellipse
 
 __all__ = ["iblobs"]
@@ -25,7 +25,7 @@ _FIELDS = ("area", "x", "y", "a", "b", "theta", "m00", "m10", "m01", "m20", "m02
 def _range(v: Any, name: str) -> tuple[float, float]:
     if v is None:
         return 0.0, np.inf
-    if isinstance(v, (str, bytes)) or np.ndim(v) != 1 or np.size(v) != 2:
+    if isinstance(v, (str, bytes)) or as_array(v, "iblobs", name).shape != (2,):
         raise ValueError(f"iblobs: argument {name!r} must be a pair (min, max), got {describe(v)}")
     lo = check_real(v[0], "iblobs", f"{name}[0]", finite=False)
     hi = check_real(v[1], "iblobs", f"{name}[1]", finite=False)

@@ -103,7 +103,11 @@ def ihist(
             finite = img[np.isfinite(img)] if img.dtype.kind == "f" else img.ravel()
             lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
         else:
-            if isinstance(range, (str, bytes)) or np.size(range) != 2:
+            try:
+                pair = not isinstance(range, (str, bytes, dict)) and len(range) == 2
+            except TypeError:
+                pair = False
+            if not pair:
                 raise ValueError(f"ihist: argument 'range' must be a pair (lo, hi), "
                                  f"got {describe(range)}")
             lo = check_real(range[0], "ihist", "range[0]")

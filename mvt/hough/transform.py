@@ -18,7 +18,15 @@ from typing import Any
 import numpy as np
 
 from .._kernels import BACKEND, load
-from .._util import check_image, check_int, check_points, check_real, describe, merge_params
+from .._util import (
+    as_array,
+    check_image,
+    check_int,
+    check_points,
+    check_real,
+    describe,
+    merge_params,
+)
 
 __all__ = ["HoughAccumulator", "HoughParams", "ihough", "ihough_xy"]
 
@@ -60,10 +68,20 @@ class HoughParams:
     interpWidth: int = 5
 
 
+# The largest accumulator, Nd x Nth votes (2 GiB of float64): without a limit a huge Nd or Nth
+# reached NumPy ("Maximum allowed size exceeded", naming no function; issue 26).
+MAX_CELLS = 1 << 28
+
+
+def _check_size(nd: int, nth: int, func: str) -> None:
+    if nd * nth > MAX_CELLS:
+        raise ValueError(f"{func}: an accumulator of Nd x Nth = {nd} x {nth} cells is larger than "
+                         f"the limit of {MAX_CELLS}")
+
+
 def _merge_params(func: str, params: HoughParams | None, kw: dict[str, Any]) -> HoughParams:
     p = merge_params(HoughParams, params, kw, func)
-    check_int(p.Nd, func, "Nd", min=1)
-    check_int(p.Nth, func, "Nth", min=1)
+    _check_size(check_int(p.Nd, func, "Nd", min=1), check_int(p.Nth, func, "Nth", min=1), func)
     check_real(p.edgeThresh, func, "edgeThresh", nonnegative=True)
     check_int(p.border, func, "border", min=0)
     check_real(p.houghThresh, func, "houghThresh", nonnegative=True)
@@ -137,6 +155,7 @@ def ihough_xy(xyz: Any, drange: Any, Nth: int) -> HoughAccumulator:
     pts = check_points(xyz, "ihough_xy", "xyz", ncols=(2, 3))
     nth = check_int(Nth, "ihough_xy", "Nth", min=1)
     dmin, dmax, nd = _drange(drange)
+    _check_size(nd, nth, "ihough_xy")
     w = pts[:, 2] if pts.shape[1] == 3 else np.ones(len(pts))
     return _vote(pts[:, 0], pts[:, 1], w, dmin, dmax, nd, nth)
 
@@ -157,7 +176,7 @@ def _drange(drange: Any) -> tuple[float, float, int]:
     if isinstance(drange, (str, bytes)) or not hasattr(drange, "__len__"):
         raise TypeError("ihough_xy: argument 'drange' must be [dmin, dmax] or [dmin, dmax, Nd], "
                         f"got {describe(drange)}")
-    r = np.asarray(drange)
+    r = as_array(drange, "ihough_xy", "drange")
     if r.ndim != 1 or r.size not in (2, 3) or r.dtype.kind not in "iuf":
         raise ValueError("ihough_xy: argument 'drange' must be [dmin, dmax] or [dmin, dmax, Nd], "
                          f"got {describe(r)}")

@@ -34,7 +34,7 @@ from typing import IO, Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_choice, check_int, describe, log
+from .._util import as_array, check_choice, check_int, describe, log
 from ._format import FormatError, atomic_write
 
 __all__ = ["YUVFrame", "YUVStream", "yuv2rgb", "yuv2rgb2", "yuvopen", "yuvread", "yuvwrite"]
@@ -454,7 +454,7 @@ def _planes(func: str, y: Any, u: Any, v: Any, bits: int):
     for name, p in (("y", y), ("u", u), ("v", v)):
         if p is None or isinstance(p, (str, bytes)):
             raise TypeError(f"{func}: argument {name!r} must be a 2-D array, got {describe(p)}")
-        a = np.asarray(p)
+        a = as_array(p, func, name)
         if a.dtype.kind not in "biuf":
             raise TypeError(f"{func}: argument {name!r} must be a real array, got {describe(a)}")
         if a.ndim != 2 or 0 in a.shape:
@@ -666,7 +666,8 @@ def _frame_planes(frame: Any, index: int, sub: tuple[int, int] | None, bits: int
         parts = [p for p in frame[:3] if not isinstance(p, str)]
         if len(parts) != 3 and not (sub is None and len(parts) >= 1):
             raise ValueError(f"{func}: frame {index} must be (y, u, v), got {len(parts)} parts")
-        planes = [np.asarray(p) for p in (parts[:1] if sub is None else parts)]
+        planes = [as_array(p, func, f"frames[{index}]")
+                  for p in (parts[:1] if sub is None else parts)]
         if sub is None and len(parts) == 3 and parts[1] is not None:
             raise ValueError(f"{func}: frame {index} has chroma planes, but the chroma is 'mono'")
         for p in planes:
@@ -681,7 +682,7 @@ def _frame_planes(frame: Any, index: int, sub: tuple[int, int] | None, bits: int
                                  f"{rows}x{cols} luma, got {planes[1].shape} and "
                                  f"{planes[2].shape}")
     else:
-        im = np.asarray(frame)
+        im = as_array(frame, func, f"frames[{index}]")
         if im.dtype.kind not in "biuf":
             raise TypeError(f"{func}: frame {index} must be an image, got {describe(im)}")
         if im.ndim == 3 and im.shape[2] == 3:

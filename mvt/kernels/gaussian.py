@@ -19,11 +19,15 @@ from .._util import check_int, check_real
 
 __all__ = ["kdgauss", "kdog", "kgauss", "klog"]
 
+# The largest half-width: a (16385, 16385) float64 kernel takes 2.1 GB. Without a limit a huge
+# sigma or w reached NumPy ("Maximum allowed size exceeded", naming no function; issue 26).
+MAX_HALF_WIDTH = 1 << 13
+
 
 def _grid(func: str, sigma: float, w: int | None) -> tuple[np.ndarray, np.ndarray]:
     if w is None:
         w = math.ceil(2 * sigma)
-    w = check_int(w, func, "w", min=0)
+    w = check_int(w, func, "w", min=0, max=MAX_HALF_WIDTH)
     r = np.arange(-w, w + 1, dtype=np.float64)
     return np.meshgrid(r, r)
 
@@ -123,7 +127,7 @@ def kdog(sigma1: float, sigma2: float, w: int | None = None) -> np.ndarray:
     sigma2 = check_real(sigma2, "kdog", "sigma2", positive=True)
     if w is None:
         w = math.ceil(2 * max(sigma1, sigma2))
-    w = check_int(w, "kdog", "w", min=0)
+    w = check_int(w, "kdog", "w", min=0, max=MAX_HALF_WIDTH)
     return kgauss(sigma1, w) - kgauss(sigma2, w)
 
 
@@ -157,5 +161,12 @@ def klog(sigma: float, w: int | None = None) -> np.ndarray:
     """
     sigma = check_real(sigma, "klog", "sigma", positive=True)
     x, y = _grid("klog", sigma, w)
+    try:            # sigma**4 underflows below ~1e-77 and overflows above ~1e77
+        scale = -1 / (math.pi * sigma**4)
+    except (ZeroDivisionError, OverflowError):
+        scale = math.inf
+    if not (math.isfinite(scale) and scale != 0):
+        raise ValueError(f"klog: argument 'sigma' = {sigma!r} is too small or too large for "
+                         "its kernel to be represented in float64")
     r2 = (x**2 + y**2) / (2 * sigma**2)
-    return -1 / (math.pi * sigma**4) * (1 - r2) * np.exp(-r2)
+    return scale * (1 - r2) * np.exp(-r2)

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from .._util import check_int, check_real, describe
+from .gaussian import MAX_HALF_WIDTH
 
 __all__ = ["kcircle", "klaplace"]
 
@@ -53,7 +54,10 @@ def kcircle(r: float | Any, w: int | None = None) -> np.ndarray:
     >>> kcircle(3).sum(axis=1)
     array([1., 5., 5., 7., 5., 5., 1.])
     """
-    radii = np.asarray(r)
+    try:
+        radii = np.asarray(r)
+    except (ValueError, TypeError):                     # a ragged list
+        radii = np.asarray(None)
     if radii.dtype.kind not in "iuf" or radii.size not in (1, 2):
         raise (TypeError if radii.dtype.kind not in "iuf" else ValueError)(
             f"kcircle: argument 'r' must be a radius or (rmin, rmax), got {describe(r)}"
@@ -67,7 +71,7 @@ def kcircle(r: float | Any, w: int | None = None) -> np.ndarray:
             raise ValueError(f"kcircle: inner radius {rmin} is larger than outer radius {rmax}")
     if w is None:
         w = 2 * math.floor(rmax) + 1
-    w = check_int(w, "kcircle", "w", min=1)
+    w = check_int(w, "kcircle", "w", min=1, max=2 * MAX_HALF_WIDTH + 1)
     c = (w - 1) // 2
     i = np.arange(w) - c
     d = np.hypot(i[:, np.newaxis], i[np.newaxis, :])

@@ -162,31 +162,37 @@ def rgmap_add(map: np.ndarray, rgb: Any, pixels: Any = None, *, mask: Any = None
     >>> rgmap_add(m, im, [[1, 0]]) is m, float(m[85, 85]), float(m.sum())
     (True, 1.0, 1.0)
     """
-    im = _rgb(rgb, "rgmap_add")
+    return _add(map, rgb, pixels, mask, value, "rgmap_add")
+
+
+def _add(map: np.ndarray, rgb: Any, pixels: Any, mask: Any, value: Any, func: str
+         ) -> np.ndarray:
+    """rgmap_add, with the errors naming ``func`` (trainseg calls it too)."""
+    im = _rgb(rgb, func)
     if not isinstance(map, np.ndarray):
-        raise TypeError(f"rgmap_add: argument 'map' must be a 256x256 ndarray (it is updated in "
+        raise TypeError(f"{func}: argument 'map' must be a 256x256 ndarray (it is updated in "
                         f"place), got {describe(map)}")
-    _check_map(map, "rgmap_add")
+    _check_map(map, func)
     if not map.flags.writeable:
-        raise ValueError("rgmap_add: argument 'map' is read-only")
-    value = check_real(value, "rgmap_add", "value")
+        raise ValueError(f"{func}: argument 'map' is read-only")
+    value = check_real(value, func, "value")
     h, w = im.shape[:2]
     sel = np.zeros((h, w), dtype=bool)
     if pixels is not None:
-        p = check_points(pixels, "rgmap_add", "pixels")
+        p = check_points(pixels, func, "pixels")
         if not np.array_equal(p, np.round(p)):
-            raise ValueError("rgmap_add: argument 'pixels' must hold integer coordinates")
+            raise ValueError(f"{func}: argument 'pixels' must hold integer coordinates")
         x, y = p[:, 0].astype(np.intp), p[:, 1].astype(np.intp)
         outside = (x < 0) | (x >= w) | (y < 0) | (y >= h)
         if outside.any():
             i = int(np.flatnonzero(outside)[0])
-            raise ValueError(f"rgmap_add: argument 'pixels' row {i} = [{x[i]}, {y[i]}] is outside "
+            raise ValueError(f"{func}: argument 'pixels' row {i} = [{x[i]}, {y[i]}] is outside "
                              f"the {w}x{h} image (x in 0..{w - 1}, y in 0..{h - 1})")
         sel[y, x] = True
     if mask is not None:
         mk = np.asarray(mask)
         if mk.shape != (h, w) or mk.dtype.kind not in "biu":
-            raise ValueError(f"rgmap_add: argument 'mask' must be a ({h}, {w}) boolean array, "
+            raise ValueError(f"{func}: argument 'mask' must be a ({h}, {w}) boolean array, "
                              f"got {describe(mk)}")
         sel |= mk.astype(bool)
     ri, gi, black = _indices(im[sel])
@@ -246,4 +252,4 @@ def trainseg(rgb: Any, pixels: Any = None, *, mask: Any = None) -> Any:
         from ..widgets import TrainSegWidget
 
         return TrainSegWidget(rgb)
-    return rgmap_add(np.zeros((256, 256)), rgb, pixels, mask=mask)
+    return _add(np.zeros((256, 256)), rgb, pixels, mask, 1, "trainseg")
