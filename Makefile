@@ -52,3 +52,13 @@ lint: $(VENV)/.dev
 
 clean:
 	rm -rf build validation/report .pytest_cache .benchmarks
+
+# -- issue 26: sanitizers and fuzzing (docs/security.md) ------------------------------------------
+.PHONY: sanitize sanitize-subset
+# every kernel and SIMD build this processor runs, with ASan + UBSan, and the whole test suite
+sanitize: $(VENV)/.dev
+	PYTHON=$(abspath $(BIN)/python) .ci/sanitize $(PYTEST_ARGS)
+
+# the CI subset (.ci/sanitize-subset): a few kernels and their tests
+sanitize-subset: $(VENV)/.dev
+	PYTHON=$(abspath $(BIN)/python) .ci/sanitize-subset

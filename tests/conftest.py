@@ -17,6 +17,13 @@ from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")  # headless: figures are drawn, never shown
 
+# make sanitize (.ci/sanitize, docs/security.md) preloads the ASan/UBSan runtime into this
+# process only: not into Chromium, Node, Jupyter or netpbm children, which inherit os.environ.
+# The parameter-fuzz workers put it back from MVT_SANITIZE_PRELOAD.
+if os.environ.get("MVT_SANITIZE_PRELOAD") and (
+        os.environ.get("LD_PRELOAD") == os.environ["MVT_SANITIZE_PRELOAD"]):
+    del os.environ["LD_PRELOAD"]
+
 settings.register_profile("default", deadline=None, max_examples=100,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("fuzz", deadline=None,

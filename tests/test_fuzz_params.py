@@ -38,6 +38,7 @@ import pickle
 import select
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -91,7 +92,7 @@ class WorkerProcess:
         preload = env.get("MVT_SANITIZE_PRELOAD")
         if preload:                      # make sanitize: the worker is a process under test
             env["LD_PRELOAD"] = preload
-        self.log = open(HERE.parent / ".fuzz-params-worker.log", "w+b")  # noqa: SIM115
+        self.log = tempfile.TemporaryFile()  # noqa: SIM115 - the worker's stderr, for reports
         self.proc = subprocess.Popen(
             [sys.executable, "-c", "import fuzz_params_worker as w; w.main()"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, env=env,
@@ -161,7 +162,6 @@ def worker():
     w.stop()
     if w.log is not None:
         w.log.close()
-        Path(w.log.name).unlink(missing_ok=True)
 
 
 # -- strategies ---------------------------------------------------------------------------------
