@@ -54,7 +54,7 @@ clean:
 	rm -rf build validation/report .pytest_cache .benchmarks
 
 # -- issue 26: sanitizers and fuzzing (docs/security.md) ------------------------------------------
-.PHONY: sanitize sanitize-subset
+.PHONY: sanitize sanitize-subset fuzz-cov
 # every kernel and SIMD build this processor runs, with ASan + UBSan, and the whole test suite
 sanitize: $(VENV)/.dev
 	PYTHON=$(abspath $(BIN)/python) .ci/sanitize $(PYTEST_ARGS)
@@ -62,3 +62,13 @@ sanitize: $(VENV)/.dev
 # the CI subset (.ci/sanitize-subset): a few kernels and their tests
 sanitize-subset: $(VENV)/.dev
 	PYTHON=$(abspath $(BIN)/python) .ci/sanitize-subset
+
+# coverage-guided fuzzing (atheris): every harness of fuzz/harnesses.py, the readers for
+# FUZZ_SECONDS each and the kernel families for FUZZ_KERNEL_SECONDS, on a clang ASan build of
+# the kernels (build/fuzz); new coverage is merged into tests/corpus/NAME. `make fuzz` is the
+# hypothesis side (readers and parameters, many examples).
+FUZZ_SECONDS ?= 600
+FUZZ_KERNEL_SECONDS ?= 180
+fuzz-cov: $(VENV)/.dev
+	PYTHON=$(abspath $(BIN)/python) FUZZ_SECONDS=$(FUZZ_SECONDS) \
+		FUZZ_KERNEL_SECONDS=$(FUZZ_KERNEL_SECONDS) fuzz/campaign.sh

@@ -35,9 +35,14 @@ endif
 # plus float-cast-overflow (gcc's "undefined" leaves it out; it catches a NaN turned into an
 # index) and frame pointers for whole stack traces. A project option rather than b_sanitize
 # itself, whose type and values differ between meson versions and which cannot add the two.
+# The fuzzing build (clang, -Dsanitize=fuzzer-no-link,address) leaves float-cast-overflow out:
+# atheris' runtime has ASan without UBSan.
 if have_cpp and get_option('sanitize') != ''
-  sanitize_args = ['-fsanitize=' + get_option('sanitize'), '-fsanitize=float-cast-overflow',
-                   '-fno-omit-frame-pointer']
+  sanitize_args = ['-fsanitize=' + get_option('sanitize')]
+  if get_option('sanitize').contains('undefined')
+    sanitize_args += ['-fsanitize=float-cast-overflow']
+  endif
+  sanitize_args += ['-fno-omit-frame-pointer']
   add_project_arguments(sanitize_args, language: 'cpp')
   add_project_link_arguments(sanitize_args, language: 'cpp')
 endif
