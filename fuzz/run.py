@@ -16,6 +16,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.environ.get("MVT_FUZZ_TREE", os.path.dirname(HERE)))
 
 import atheris  # noqa: E402
+import harnesses  # noqa: E402
 
 import mvt  # noqa: E402
 import mvt.colour  # noqa: E402, F401
@@ -31,7 +32,6 @@ import mvt.matching  # noqa: E402, F401
 import mvt.monadic  # noqa: E402, F401
 import mvt.morphology  # noqa: E402, F401
 import mvt.segmentation  # noqa: E402, F401
-import harnesses  # noqa: E402
 
 
 def main() -> None:
