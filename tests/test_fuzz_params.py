@@ -346,7 +346,8 @@ CASES: dict[str, tuple] = {
         st.tuples(st.floats(-1, 2), st.floats(-1, 2)), arrays(st.tuples(st.integers(0, 4)))))),
         F64),
     "trainseg": (call(rgb, maybe(st.one_of(st.none(), points2)),
-                      mask=maybe(arrays(st.tuples(side, side), st.just(bool)))), {}),
+                      mask=maybe(arrays(st.tuples(side, side), st.just(bool)))).filter(
+        lambda c: c[0][1] is not None or c[1].get("mask") is not None), {}),  # no widget
     # features
     "iblobs": (call(grey, maybe(st.sampled_from([4, 8, 6])),
                     area=maybe(st.one_of(st.none(), st.tuples(st.floats(-1, 50),
@@ -469,7 +470,8 @@ CASES: dict[str, tuple] = {
     # display without interaction
     "iroi": (call(images, maybe(st.one_of(
         st.tuples(st.tuples(small_int, small_int), st.tuples(small_int, small_int)),
-        arrays(st.just((2, 2)), lo=-3, hi=20)))), {"dtype": "same"}),
+        arrays(st.just((2, 2)), lo=-3, hi=20)))).filter(lambda c: c[0][1] is not None),
+        {"dtype": "same"}),                                   # corners=None is interactive
     # writers: the result is the bytes written
     "savepnm": (call(st.just(TmpFile()), images,
                      maybe(st.one_of(st.none(), st.text(max_size=5)))), {}),
@@ -549,6 +551,12 @@ RAGGED = [1, [2]]
     (lambda: mvt.ihist(np.zeros((2, 2)), range=(0.0, RAGGED)), "ihist"),
     (lambda: mvt.kcircle(RAGGED), "kcircle"),
     (lambda: mvt.iblobs(np.zeros((2, 2), bool), area=RAGGED), "iblobs"),
+    (lambda: mvt.isobel(np.zeros((3, 3)), RAGGED), "isobel"),
+    (lambda: mvt.imatch(np.zeros((5, 5)), np.zeros((5, 5)), 2, 2, 1, RAGGED), "imatch"),
+    (lambda: mvt.testpattern("rampx", RAGGED), "testpattern"),
+    (lambda: mvt.mkcube(1, RAGGED), "mkcube"),
+    (lambda: mvt.trainseg(np.ones((2, 2, 3)), mask=RAGGED), "trainseg"),
+    (lambda: mvt.visjac_p([1.0, 2.0], RAGGED), "visjac_p"),
 ])
 def test_ragged_lists_are_refused_naming_the_function(call, name):
     # found by test_fuzz_params: NumPy's "setting an array element with a sequence" came
@@ -563,6 +571,7 @@ def test_ragged_lists_are_refused_naming_the_function(call, name):
     (lambda: mvt.kdog(1, 2, 10**12), "kdog: argument 'w' must be <="),
     (lambda: mvt.ihough_xy(np.zeros((0, 2)), (0, 1), 10**20), "ihough_xy: an accumulator"),
     (lambda: mvt.ihough(np.ones((4, 4)), Nd=10**10, Nth=10**10), "ihough: an accumulator"),
+    (lambda: mvt.kmeans(np.arange(5.0), 10**20), "kmeans: argument 'N' must be <="),
 ])
 def test_huge_sizes_are_refused_naming_the_function(call, name):
     # found by test_fuzz_params: NumPy's "Maximum allowed size exceeded", naming no function
@@ -583,3 +592,44 @@ def test_trainseg_errors_name_trainseg():
         mvt.trainseg(np.zeros((0, 0, 3)), np.zeros((0, 2)))
     with pytest.raises(ValueError, match="^trainseg: argument 'pixels'"):
         mvt.trainseg(np.ones((2, 2, 3)), [[5, 5]])
+
+
+@pytest.mark.parametrize("func", ["iopen", "iclose"])
+def test_huge_repeat_counts_finish(func):
+    # found by test_fuzz_params: iclose(im, se, 10**20) looped 10**20 times (killed after 20 s)
+    code = ("import numpy as np, mvt; im = np.arange(20, dtype=np.uint8).reshape(4, 5); "
+            f"a = mvt.{func}(im, np.ones((3, 3)), 10**20); b = mvt.{func}(im, np.ones((3, 3)), 9); "
+            f"c = mvt.{func}(im, [[0, 0, 1]], 10**20 + 3, edge='wrap'); "
+            "assert np.array_equal(a, b) and c.shape == im.shape; print('ok')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, cwd=str(HERE.parent))
+    assert out.stdout.strip() == "ok", out.stderr
+
+
+def test_repeat_uses_the_period_of_a_cycle():
+    from mvt.morphology.morph import _repeat
+
+    calls = []
+
+    def step(a):
+        calls.append(1)
+        return np.roll(a, 1)                               # period 5
+
+    a = np.arange(5)
+    assert np.array_equal(_repeat(step, a, 10**20 + 3), np.roll(a, 3))
+    assert len(calls) <= 10
+
+
+def test_iharris_huge_tiling_is_the_same_as_one_tile_per_pixel():
+    # found by test_fuzz_params: tiling=10**20 looped over 10**40 tiles
+    im = mvt.testpattern("squares", 24, 8, 3)
+    a = mvt.iharris(im, tiling=10**20, nfeat=None)
+    b = mvt.iharris(im, tiling=24, nfeat=None)
+    assert len(a) == len(b) > 0 and np.array_equal(a.x, b.x) and np.array_equal(a.y, b.y)
+
+
+def test_zncc_does_not_depend_on_memory_layout():
+    # found by test_fuzz_params: the last bit of the score differed for Fortran-ordered input
+    a = np.array([[0, 1, 1], [1, 1, 1], [1, 1, 1], [1, 1, 1]], np.uint8)
+    b = np.array([[1, 1, 0], [1, 1, 1], [1, 1, 1], [1, 1, 1]], np.uint8)
+    assert mvt.zncc(np.asfortranarray(a), np.asfortranarray(b)) == mvt.zncc(a, b)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_array, check_points, check_real, describe
+from .._util import as_array, check_array, check_points, check_real, describe
 from .params import CameraParams, as_camera_params
 
 __all__ = ["camcalp", "camcalp_c", "camera", "visjac_p", "check_transform"]
@@ -276,7 +276,7 @@ def visjac_p(uv: Any, z: Any, cp: float | CameraParams | Any = None) -> np.ndarr
      [ 0.     -0.     -0.0001  6.8129 -8.8892  0.0003]]
     """
     pts = check_points(uv, "visjac_p", "uv", ncols=2, min_rows=1)
-    zz = np.asarray(z)
+    zz = as_array(z, "visjac_p", "z")
     if zz.dtype.kind not in "biuf":
         raise TypeError(f"visjac_p: argument 'z' must be a real number or vector, "
                         f"got {describe(z)}")

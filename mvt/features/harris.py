@@ -276,7 +276,9 @@ def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.
     ys, xs = kern.local_maxima(C, np.int64(p.edgegap), float(p.cmin))
     cs = C[ys, xs]
     nfeat = math.inf if p.nfeat is None else p.nfeat
-    T = max(int(p.tiling), 1)
+    # More tiles than rows or columns only adds empty ones (the edges (n * i) // T then take
+    # every value 0..n): the same corners, without looping over 10**20 tiles (issue 26)
+    T = min(max(int(p.tiling), 1), max(nr, nc, 1))
     rows, cols = _tile_edges(nr, T), _tile_edges(nc, T)
     keep: list[np.ndarray] = []
     for ti in range(T):

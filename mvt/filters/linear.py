@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_image, check_int, check_real, describe, new_image
+from .._util import as_array, check_image, check_int, check_real, describe, new_image
 from ._conv import conv2, kernel_input, separable, sepconv_cost
 
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
@@ -258,7 +258,7 @@ def isobel(im: Any, Dx: Any = None, *, gradients: bool = False) -> np.ndarray | 
         return SobelGradients(ih, iv)
     if isinstance(Dx, (str, bytes)):
         raise TypeError(f"isobel: argument 'Dx' must be a 2-D kernel, got {describe(Dx)}")
-    k = np.asarray(Dx)
+    k = as_array(Dx, "isobel", "Dx")
     if k.dtype.kind not in "biuf":
         raise TypeError(f"isobel: argument 'Dx' must be a real 2-D kernel, got {describe(k)}")
     if k.ndim != 2 or k.size == 0:

@@ -19,7 +19,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .._util import check_array, check_image, check_int, check_points, describe
+from .._util import as_array, check_array, check_image, check_int, check_points, describe
 
 __all__ = ["MatchResult", "imatch", "isimilarity", "zncc"]
 
@@ -57,8 +57,10 @@ def zncc(A: Any, B: Any) -> float:
     ----------
     Machine Vision Toolbox Release 2 manual: zncc.
     """
-    a = _patch(A, "zncc", "A")
-    b = _patch(B, "zncc", "B")
+    # C order: NumPy sums a Fortran-ordered array in another order, and the last bit of the
+    # score depended on the caller's memory layout (issue 26)
+    a = np.ascontiguousarray(_patch(A, "zncc", "A"))
+    b = np.ascontiguousarray(_patch(B, "zncc", "B"))
     if a.shape != b.shape:
         raise ValueError(f"zncc: arguments 'A' and 'B' must have the same shape, got {a.shape} "
                          f"and {b.shape}")
@@ -192,7 +194,7 @@ class MatchResult(NamedTuple):
 def _search(search: Any) -> tuple[int, int, int, int]:
     if type(search) is int and search >= 0:
         return -search, search, -search, search
-    s = np.asarray(search)
+    s = as_array(search, "imatch", "search")
     if s.dtype.kind not in "iuf" or s.ndim > 1 or s.size not in (1, 4):
         raise ValueError("imatch: argument 'search' must be an integer s or "
                          f"[xmin, xmax, ymin, ymax], got {describe(search)}")

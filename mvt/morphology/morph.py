@@ -19,6 +19,7 @@ J. Gil and M. Werman, "Computing 2-D min, median, and max filters", IEEE Trans. 
 
 from __future__ import annotations
 
+import hashlib
 from typing import Any
 
 import numpy as np
@@ -340,16 +341,30 @@ def _open_close(im: Any, se: Any, n: Any, edge: str, first: str, func: str,
     n = check_int(n, func, "N", min=1)
     edge = check_edge(edge, func)
     second = "max" if first == "min" else "min"
-    out = im
-    for _ in range(n):
-        out = _minmax(out, s, first, edge, backend, func)
+    out = _repeat(lambda a: _minmax(a, s, first, edge, backend, func), im, n)
     # The second half uses the element reflected through its origin, so that the result is a
     # true opening (closing): idempotent, and below (above) the image. For a symmetric element
     # such as ones((3, 3)) or kcircle(r) this is the element itself.
     r = s.reflected()
-    for _ in range(n):
-        out = _minmax(out, r, second, edge, backend, func)
-    return out
+    return _repeat(lambda a: _minmax(a, r, second, edge, backend, func), out, n)
+
+
+def _repeat(step: Any, a: np.ndarray, n: int) -> np.ndarray:
+    """``step`` applied ``n`` times, in at most as many steps as it takes ``a`` to come back to
+    an image seen before: repeated erosion reaches a fixed point, or (an element off its
+    origin, with edge 'wrap') a cycle. A huge N (10**20) took forever (issue 26)."""
+    seen: dict[tuple, int] = {}
+    k = 0
+    while k < n:
+        key = (a.shape, a.dtype.str, hashlib.sha256(np.ascontiguousarray(a).data).digest())
+        if key in seen:
+            for _ in range((n - k) % (k - seen[key])):
+                a = step(a)
+            return a
+        seen[key] = k
+        a = step(a)
+        k += 1
+    return a
 
 
 def iopen(im: Any, se: Any = None, N: int = 1, *, edge: str = "border") -> np.ndarray:

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_real, describe
+from .._util import as_array, check_real, describe
 
 __all__ = ["mkcube", "mkcube2"]
 
@@ -28,7 +28,8 @@ _EDGES = np.array([
 
 def _args(func: str, s: float, center: Any) -> tuple[float, np.ndarray]:
     s = check_real(s, func, "s", positive=True)
-    c = np.asarray(center, dtype=float) if np.ndim(center) else None
+    c = as_array(center, func, "center")
+    c = c.astype(float) if c.ndim and c.dtype.kind in "biuf" else None
     if c is None or c.shape != (3,) or not np.all(np.isfinite(c)):
         raise ValueError(f"{func}: argument 'center' must be a finite 3-vector, "
                          f"got {describe(center)}")

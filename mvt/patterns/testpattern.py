@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_choice, check_int, check_real, describe, round_half_away
+from .._util import as_array, check_choice, check_int, check_real, describe, round_half_away
 from ..kernels import kcircle
 
 __all__ = ["testpattern"]
@@ -21,7 +21,7 @@ _TYPES = ("rampx", "rampy", "sinx", "siny", "dots", "squares", "line")
 
 
 def _size(w: Any) -> tuple[int, int]:
-    arr = np.asarray(w)
+    arr = as_array(w, "testpattern", "w")
     if arr.dtype.kind not in "iuf" or arr.size not in (1, 2):
         raise TypeError(
             f"testpattern: argument 'w' must be a size or (rows, cols), got {describe(w)}")

@@ -172,7 +172,8 @@ def kmeans(
     ((512, 512), [26.0, 112.7, 154.9, 205.4])
     """
     arr = check_array(x, "kmeans", "x", "an array")
-    N = check_int(N, "kmeans", "N", min=1)
+    # 2**24 centres at most: 10**20 reached NumPy's "Maximum allowed size exceeded" (issue 26)
+    N = check_int(N, "kmeans", "N", min=1, max=1 << 24)
     max_iter = check_int(max_iter, "kmeans", "max_iter", min=1)
     if progress is not None and not callable(progress):
         raise TypeError(f"kmeans: argument 'progress' must be callable, got {describe(progress)}")

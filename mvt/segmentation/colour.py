@@ -13,7 +13,15 @@ from typing import Any
 
 import numpy as np
 
-from .._util import check_array, check_image, check_points, check_real, describe, round_half_away
+from .._util import (
+    as_array,
+    check_array,
+    check_image,
+    check_points,
+    check_real,
+    describe,
+    round_half_away,
+)
 
 __all__ = ["colordistance", "colorseg", "rgmap_add", "trainseg"]
 
@@ -190,7 +198,7 @@ def _add(map: np.ndarray, rgb: Any, pixels: Any, mask: Any, value: Any, func: st
                              f"the {w}x{h} image (x in 0..{w - 1}, y in 0..{h - 1})")
         sel[y, x] = True
     if mask is not None:
-        mk = np.asarray(mask)
+        mk = as_array(mask, func, "mask")
         if mk.shape != (h, w) or mk.dtype.kind not in "biu":
             raise ValueError(f"{func}: argument 'mask' must be a ({h}, {w}) boolean array, "
                              f"got {describe(mk)}")
