@@ -42,7 +42,7 @@ if [ "${MVT_FUZZ_NO_BUILD:-}" != 1 ]; then
     -j"${MVT_FUZZ_JOBS:-1}" $targets
 fi
 
-TREE=$BUILD/tree
+TREE=${MVT_FUZZ_STAGE:-$BUILD/tree}   # another stage lets two campaigns run at once
 rm -rf "$TREE"
 mkdir -p "$TREE" "$BUILD/artifacts" "$BUILD/new" "$BUILD/logs"
 git ls-files -z --cached --others --exclude-standard -- mvt data \

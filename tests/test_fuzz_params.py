@@ -572,6 +572,11 @@ def test_ragged_lists_are_refused_naming_the_function(call, name):
     (lambda: mvt.ihough_xy(np.zeros((0, 2)), (0, 1), 10**20), "ihough_xy: an accumulator"),
     (lambda: mvt.ihough(np.ones((4, 4)), Nd=10**10, Nth=10**10), "ihough: an accumulator"),
     (lambda: mvt.kmeans(np.arange(5.0), 10**20), "kmeans: argument 'N' must be <="),
+    # found by the atheris filters harness
+    (lambda: mvt.ismooth(np.ones((3, 3)), 1e300), "ismooth: argument 'sigma'"),
+    (lambda: mvt.ipyramid(np.ones((3, 3)), 1e300), "ipyramid: argument 'sigma'"),
+    (lambda: mvt.ishrink(np.ones((3, 3)), 1e300), "ishrink: argument 'sigma'"),
+    (lambda: mvt.icanny(np.ones((3, 3)), 1e300), "icanny: argument 'sigma'"),
 ])
 def test_huge_sizes_are_refused_naming_the_function(call, name):
     # found by test_fuzz_params: NumPy's "Maximum allowed size exceeded", naming no function
@@ -633,3 +638,16 @@ def test_zncc_does_not_depend_on_memory_layout():
     a = np.array([[0, 1, 1], [1, 1, 1], [1, 1, 1], [1, 1, 1]], np.uint8)
     b = np.array([[1, 1, 0], [1, 1, 1], [1, 1, 1], [1, 1, 1]], np.uint8)
     assert mvt.zncc(np.asfortranarray(a), np.asfortranarray(b)) == mvt.zncc(a, b)
+
+
+@pytest.mark.parametrize("op", ["var", "skew", "kurt"])
+@pytest.mark.parametrize("edge", ["none", "trim", "border"])
+def test_ivar_of_a_fortran_ordered_image(op, edge):
+    # found by the atheris morphology harness (compiled kernels): an (11, 5, 1) Fortran-ordered
+    # image, a 13x16 element, edge 'none': the two-pass kernel got a Fortran-ordered plane and
+    # pythran refused it (TypeError naming no function)
+    im = np.asfortranarray(np.full((11, 5, 1), 5.0))          # constant: the two-pass path
+    se = np.ones((13, 16)) if edge == "none" else np.ones((1, 2))
+    got = mvt.ivar(im, se, op, edge)
+    np.testing.assert_array_equal(got, mvt.ivar(np.ascontiguousarray(im), se, op, edge))
+    assert op != "var" or not got.any()                       # skew, kurt: 0/0

@@ -34,6 +34,9 @@ def _gauss1d(sigma: float) -> np.ndarray:
     """1-D Gaussian (unit sum) on ``x = -w..w``, ``w = floor(sqrt(2 ln 200) sigma)`` (at least 1):
     the samples above 0.5 % of the peak, as Release 2's icanny."""
     w = max(1, math.floor(_CUTOFF * sigma))
+    if w > 1 << 20:                     # as linear.MAX_HALF_WIDTH; NumPy's error named nothing
+        raise ValueError(f"icanny: argument 'sigma' = {sigma!r} needs a kernel of half-width "
+                         f"{w}, more than {1 << 20}")
     x = np.arange(-w, w + 1, dtype=np.float64)
     g = np.exp(-(x**2) / (2 * sigma**2))
     return g / g.sum()

@@ -28,12 +28,20 @@ from ._conv import conv2, kernel_input, separable, sepconv_cost
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
 
 
+# The widest 1-D Gaussian (2**21 + 1 taps, 16 MB): sigma=1e300 reached NumPy's "Maximum allowed
+# size exceeded", naming no function (found by the atheris filters harness, issue 26).
+MAX_HALF_WIDTH = 1 << 20
+
+
 @functools.lru_cache(maxsize=32)
-def _gauss1d(sigma: float) -> np.ndarray:
+def _gauss1d(sigma: float, func: str = "ismooth") -> np.ndarray:
     """The 1-D factor ``g`` of ``kgauss(sigma) == outer(g, g)``: half-width ``ceil(2 sigma)``,
     unit sum; read-only, as it is kept for the next call with that ``sigma`` (making it took
     9 us of ipyramid's 280 at 512x512)."""
     w = math.ceil(2 * sigma)
+    if w > MAX_HALF_WIDTH:
+        raise ValueError(f"{func}: argument 'sigma' = {sigma!r} needs a kernel of half-width "
+                         f"{w}, more than {MAX_HALF_WIDTH}")
     x = np.arange(-w, w + 1, dtype=np.float64)
     g = np.exp(-(x**2) / (2 * sigma**2))
     g /= g.sum()
@@ -341,7 +349,7 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     from .._kernels import load, run_bands
 
     kernel = load("_sepconv")
-    g = _gauss1d(sigma)
+    g = _gauss1d(sigma, "ipyramid")
     source = kernel_input(im)   # uint8 ... float32 read as they are, exactly
 
     def levels(plane: np.ndarray) -> list[np.ndarray]:
@@ -409,5 +417,5 @@ def ishrink(im: Any, sigma: float = 2, N: int = 2) -> np.ndarray:
     im = check_image(im, "ishrink")
     sigma = check_real(sigma, "ishrink", "sigma", positive=True)
     N = check_int(N, "ishrink", "N", min=1)
-    g = _gauss1d(sigma)
+    g = _gauss1d(sigma, "ishrink")
     return separable(im, g, g, step=N)   # only the kept pixels are computed

@@ -133,7 +133,10 @@ def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | Non
             valid = np.ones(d.shape, np.uint8)
         ys, xs = np.divmod(redo.astype(np.int64), wout)
         exact = np.empty((redo.size, 5))
-        k.moments_exact(d, valid, se.runs, ys, xs, exact)
+        # C order: pad() returns a Fortran-ordered plane unchanged when there is nothing to pad,
+        # and the compiled kernel refused it with a TypeError naming no function (issue 26)
+        k.moments_exact(np.ascontiguousarray(d), np.ascontiguousarray(valid),
+                        np.ascontiguousarray(se.runs), ys, xs, exact)
         mean.ravel()[redo] = exact[:, 1]
         for i, mp in enumerate(m):
             mp.ravel()[redo] = exact[:, 2 + i]
