@@ -522,6 +522,14 @@ def test_fuzz_params(name, worker):
     run()
 
 
+def _child_env() -> dict:
+    """The environment of a Python child under test: under make sanitize, with the runtime."""
+    env = dict(os.environ)
+    if env.get("MVT_SANITIZE_PRELOAD"):
+        env["LD_PRELOAD"] = env["MVT_SANITIZE_PRELOAD"]
+    return env
+
+
 # -- regression tests of what the fuzzing found -------------------------------------------------
 
 @pytest.mark.parametrize("func", [
@@ -607,7 +615,7 @@ def test_huge_repeat_counts_finish(func):
             f"c = mvt.{func}(im, [[0, 0, 1]], 10**20 + 3, edge='wrap'); "
             "assert np.array_equal(a, b) and c.shape == im.shape; print('ok')")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=120, cwd=str(HERE.parent))
+                         timeout=120, cwd=str(HERE.parent), env=_child_env())
     assert out.stdout.strip() == "ok", out.stderr
 
 
@@ -651,3 +659,24 @@ def test_ivar_of_a_fortran_ordered_image(op, edge):
     got = mvt.ivar(im, se, op, edge)
     np.testing.assert_array_equal(got, mvt.ivar(np.ascontiguousarray(im), se, op, edge))
     assert op != "var" or not got.any()                       # skew, kurt: 0/0
+
+
+HOUGH_FAR = """
+import numpy as np, mvt
+from mvt._kernels import load
+pts = np.array([[-2.35e-185, -4.3179110103331720e42], [-4.318e42, -4.318e42], [3.0, 4.0]])
+H = mvt.ihough_xy(pts, [-10.8, 39.2, 93], 93)
+theta = np.arange(93) * (np.pi / 93)
+h = load("_hough", "python").hough_vote(pts[:, 0].copy(), pts[:, 1].copy(), np.ones(3),
+                                        np.cos(theta), np.sin(theta), -10.8, 50.0 / 92, 93)
+assert np.array_equal(H.h, h), "differs from the plain Python kernel"
+print("ok")
+"""
+
+
+def test_hough_votes_of_far_points_stay_inside_the_accumulator():
+    # found by the atheris hough harness under ASan: a point at 4e42 made int(d) overflow
+    # int64 in the compiled kernel, a negative row, and a write before the accumulator
+    out = subprocess.run([sys.executable, "-c", HOUGH_FAR], capture_output=True, text=True,
+                         timeout=300, cwd=str(HERE.parent), env=_child_env())
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

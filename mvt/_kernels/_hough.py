@@ -66,11 +66,13 @@ def hough_vote(x, y, w, costh, sinth, dmin, dinc, nd):
                 # MATLAB round(ti), exactly: for ti >= 0.5, ti + 0.5 is exact or rounds to a
                 # value with the same integer part; below 0.5 it can round up to 1
                 # (0.49999999999999994 + 0.5 == 1.0), so (-0.5, 0.5) is taken on its own.
-                # round(-0.5) = -1 and everything below is dropped.
+                # round(-0.5) = -1 and everything below is dropped. The test against nd is
+                # made in floating point, before the conversion: int() of a value beyond the
+                # int64 range (a point at 4e42) is undefined in C++ and gave a negative row,
+                # a write before the accumulator (ASan, atheris hough harness; issue 26).
                 if ti >= 0.5:
-                    r = int(ti + 0.5)
-                    if r < nd:
-                        row[r] += wb[i]
+                    if ti + 0.5 < nd:
+                        row[int(ti + 0.5)] += wb[i]
                 elif ti > -0.5:
                     row[0] += wb[i]
     return ht.T.copy()
