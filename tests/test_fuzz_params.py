@@ -585,6 +585,7 @@ def test_ragged_lists_are_refused_naming_the_function(call, name):
     (lambda: mvt.ipyramid(np.ones((3, 3)), 1e300), "ipyramid: argument 'sigma'"),
     (lambda: mvt.ishrink(np.ones((3, 3)), 1e300), "ishrink: argument 'sigma'"),
     (lambda: mvt.icanny(np.ones((3, 3)), 1e300), "icanny: argument 'sigma'"),
+    (lambda: mvt.iharris(np.ones((9, 9)), sigma=1e300), "iharris: argument 'sigma'"),
 ])
 def test_huge_sizes_are_refused_naming_the_function(call, name):
     # found by test_fuzz_params: NumPy's "Maximum allowed size exceeded", naming no function

@@ -86,7 +86,10 @@ def _params(params: HarrisParams | None, kw: dict[str, Any]) -> HarrisParams:
     check_real(p.k, f, "k")
     check_real(p.cmin, f, "cmin", finite=False)
     check_real(p.cMinThresh, f, "cMinThresh", nonnegative=True)
-    check_real(p.sigma, f, "sigma", nonnegative=True)
+    sigma = check_real(p.sigma, f, "sigma", nonnegative=True)
+    if math.ceil(2 * sigma) > 1 << 20:     # 1e300 reached NumPy (atheris harris harness)
+        raise ValueError(f"{f}: argument 'sigma' = {sigma!r} needs a kernel of half-width "
+                         f"more than {1 << 20}")
     check_int(p.edgegap, f, "edgegap", min=0)
     if p.nfeat is not None and not (isinstance(p.nfeat, float) and p.nfeat == math.inf):
         check_int(p.nfeat, f, "nfeat", min=1)
