@@ -681,3 +681,15 @@ def test_hough_votes_of_far_points_stay_inside_the_accumulator():
     out = subprocess.run([sys.executable, "-c", HOUGH_FAR], capture_output=True, text=True,
                          timeout=300, cwd=str(HERE.parent), env=_child_env())
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_second_campaign_findings():
+    # atheris (compiled kernels): irank of a Fortran-ordered image reached its kernel (TypeError
+    # from pythran); ihough with Nd=1 divided by zero; iharris distance=1e300 overflowed int64
+    im = np.asfortranarray(np.arange(24, dtype=np.uint8).reshape(4, 6))
+    np.testing.assert_array_equal(mvt.irank(im, 1, np.ones((1, 1)), 256, "trim"), im)
+    with pytest.raises(ValueError, match="^ihough: argument 'Nd' must be >= 2"):
+        mvt.ihough(np.eye(6), Nd=1)
+    sq = mvt.testpattern("squares", 24, 8, 3)
+    far = mvt.iharris(sq, distance=1e300, nfeat=None)
+    assert len(far) == 1 and len(far) == len(mvt.iharris(sq, distance=1e3, nfeat=None))

@@ -318,7 +318,9 @@ def _select_tile(kern: Any, x: np.ndarray, y: np.ndarray, c: np.ndarray, nfeat: 
     the corners accepted, strongest first."""
     order = np.argsort(-c, kind="stable")
     if p.distance > 0 and order.size:
-        cell = max(int(math.ceil(p.distance)), 1)
+        # a cell as large as the image is one cell holding every candidate, as any larger
+        # (distance=1e300 overflowed int64; atheris harris harness, issue 26)
+        cell = max(min(int(math.ceil(p.distance)), max(nr, nc)), 1)
         n = np.int64(min(nfeat, order.size))
         idx = kern.select_separated(
             np.ascontiguousarray(x[order], dtype=np.int64),

@@ -81,7 +81,8 @@ def _check_size(nd: int, nth: int, func: str) -> None:
 
 def _merge_params(func: str, params: HoughParams | None, kw: dict[str, Any]) -> HoughParams:
     p = merge_params(HoughParams, params, kw, func)
-    _check_size(check_int(p.Nd, func, "Nd", min=1), check_int(p.Nth, func, "Nth", min=1), func)
+    # Nd >= 2: the offsets are spaced (dmax - dmin) / (Nd - 1) (Nd=1 divided by zero)
+    _check_size(check_int(p.Nd, func, "Nd", min=2), check_int(p.Nth, func, "Nth", min=1), func)
     check_real(p.edgeThresh, func, "edgeThresh", nonnegative=True)
     check_int(p.border, func, "border", min=0)
     check_real(p.houghThresh, func, "houghThresh", nonnegative=True)

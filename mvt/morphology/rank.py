@@ -84,7 +84,10 @@ def _histogram_rank(k: Any, work: np.ndarray, se: SE, order: int, edge: str, nbi
     p = pad(work, se, edge, sentinel)
     shift = max(4, (int(nbins - 1).bit_length() + 1) // 2)
     out = np.empty((hout, wout), p.dtype)
-    empty = k.rank_runs(p, se.runs, nbins, shift, order, se.total, sentinel, out)
+    # C order: pad() returns a Fortran-ordered plane unchanged when there is nothing to pad
+    # (the compiled kernel refused it; atheris morphology harness, issue 26)
+    empty = k.rank_runs(np.ascontiguousarray(p), np.ascontiguousarray(se.runs), nbins, shift,
+                        order, se.total, sentinel, out)
     return None if empty else out
 
 
