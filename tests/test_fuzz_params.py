@@ -693,3 +693,13 @@ def test_second_campaign_findings():
     sq = mvt.testpattern("squares", 24, 8, 3)
     far = mvt.iharris(sq, distance=1e300, nfeat=None)
     assert len(far) == 1 and len(far) == len(mvt.iharris(sq, distance=1e3, nfeat=None))
+
+
+def test_houghpeaks_huge_radius_suppresses_all_but_the_strongest():
+    # found by the atheris hough harness: radius=1e300 raised OverflowError (radius ** 2)
+    H = mvt.ihough(mvt.testpattern("squares", 32, 16, 5), Nd=20, Nth=20)
+    p = mvt.houghpeaks(H, 5, radius=1e300)
+    assert p.shape == (1, 3) and np.array_equal(p, mvt.houghpeaks(H, 1, radius=1e300))
+    # found by test_fuzz_params: interpWidth=10**20 reached NumPy ("Maximum allowed size")
+    np.testing.assert_array_equal(mvt.houghpeaks(H, 3, interpWidth=10**20 + 1),
+                                  mvt.houghpeaks(H, 3, interpWidth=41))

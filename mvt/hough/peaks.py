@@ -66,7 +66,9 @@ def houghpeaks(H: HoughAccumulator, n: int = 5, params: HoughParams | None = Non
     raw = np.asarray(H.h, dtype=np.float64)
     nr, nc = h.shape
     gmax = float(raw.max()) if raw.size else 0.0
-    nw2 = (int(p.interpWidth) - 1) // 2
+    # a window wider than the accumulator never fits (nw2 <= r < nr - nw2): capping it keeps
+    # the result, and interpWidth=10**20 no longer reaches NumPy's "Maximum allowed size"
+    nw2 = min((int(p.interpWidth) - 1) // 2, max(nr, nc))
     offs = np.arange(-nw2, nw2 + 1, dtype=np.float64)
     rr, cc = np.mgrid[0:nr, 0:nc]
     peaks: list[list[float]] = []
@@ -89,5 +91,7 @@ def houghpeaks(H: HoughAccumulator, n: int = 5, params: HoughParams | None = Non
         theta = float(np.interp(cf, np.arange(nc), H.theta))
         peaks.append([d, theta, mx / gmax])
         r0, c0 = np.floor(rf + 0.5), np.floor(cf + 0.5)
-        h[(cc - c0) ** 2 + (rr - r0) ** 2 < p.radius ** 2] = 0
+        # radius * radius: a radius of 1e300 squares to inf, where ** raised OverflowError
+        # (atheris hough harness, issue 26)
+        h[(cc - c0) ** 2 + (rr - r0) ** 2 < p.radius * p.radius] = 0
     return np.array(peaks, dtype=np.float64).reshape(-1, 3)
