@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import os
 import re
 import subprocess
 import sys
@@ -106,6 +107,9 @@ def test_simd_flag_caps_the_builds(cap):
     kernel = _listed("avx512_kernels")[0]
     code = f"import mvt, mvt._kernels as K; print(mvt.SIMD, K.load('{kernel}').__name__)"
     env = {"MVT_SIMD": cap, "PATH": "/usr/bin:/bin"}
+    if os.environ.get("MVT_SANITIZE_PRELOAD"):    # make sanitize: the child needs the runtime
+        env.update(LD_PRELOAD=os.environ["MVT_SANITIZE_PRELOAD"],
+                   ASAN_OPTIONS=os.environ.get("ASAN_OPTIONS", ""))
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
                          check=True)
     if mvt.BACKEND != "pythran":
