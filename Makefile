@@ -131,3 +131,23 @@ grade: $(COURSEWORK)/build.json
 	@test -n "$(SUB)" || { echo "usage: make grade SUB=folder [TIMEOUT=300] [CSV=file]"; exit 2; }
 	$(BIN)/python coursework/tools.py grade "$(SUB)" --autograders $(COURSEWORK)/autograder \
 		--csv "$(or $(CSV),$(COURSEWORK)/grades.csv)" --timeout $(or $(TIMEOUT),300)
+
+# -- issue 26: sanitizers and fuzzing (docs/security.md) ------------------------------------------
+.PHONY: sanitize sanitize-subset fuzz-cov
+# every kernel and SIMD build this processor runs, with ASan + UBSan, and the whole test suite
+sanitize: $(TEST_STAMP)
+	PYTHON=$(abspath $(BIN)/python) .ci/sanitize $(PYTEST_ARGS)
+
+# the CI subset (.ci/sanitize-subset): a few kernels and their tests
+sanitize-subset: $(TEST_STAMP)
+	PYTHON=$(abspath $(BIN)/python) .ci/sanitize-subset
+
+# coverage-guided fuzzing (atheris): every harness of fuzz/harnesses.py, the readers for
+# FUZZ_SECONDS each and the kernel families for FUZZ_KERNEL_SECONDS, on a clang ASan build of
+# the kernels (build/fuzz); new coverage is merged into tests/corpus/NAME. `make fuzz` is the
+# hypothesis side (readers and parameters, many examples).
+FUZZ_SECONDS ?= 600
+FUZZ_KERNEL_SECONDS ?= 180
+fuzz-cov: $(TEST_STAMP)
+	PYTHON=$(abspath $(BIN)/python) FUZZ_SECONDS=$(FUZZ_SECONDS) \
+		FUZZ_KERNEL_SECONDS=$(FUZZ_KERNEL_SECONDS) fuzz/campaign.sh

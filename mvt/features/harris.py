@@ -86,7 +86,10 @@ def _params(params: HarrisParams | None, kw: dict[str, Any]) -> HarrisParams:
     check_real(p.k, f, "k")
     check_real(p.cmin, f, "cmin", finite=False)
     check_real(p.cMinThresh, f, "cMinThresh", nonnegative=True)
-    check_real(p.sigma, f, "sigma", nonnegative=True)
+    sigma = check_real(p.sigma, f, "sigma", nonnegative=True)
+    if math.ceil(2 * sigma) > 1 << 20:     # 1e300 reached NumPy (atheris harris harness)
+        raise ValueError(f"{f}: argument 'sigma' = {sigma!r} needs a kernel of half-width "
+                         f"more than {1 << 20}")
     check_int(p.edgegap, f, "edgegap", min=0)
     if p.nfeat is not None and not (isinstance(p.nfeat, float) and p.nfeat == math.inf):
         check_int(p.nfeat, f, "nfeat", min=1)
@@ -276,7 +279,9 @@ def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.
     ys, xs = kern.local_maxima(C, np.int64(p.edgegap), float(p.cmin))
     cs = C[ys, xs]
     nfeat = math.inf if p.nfeat is None else p.nfeat
-    T = max(int(p.tiling), 1)
+    # More tiles than rows or columns only adds empty ones (the edges (n * i) // T then take
+    # every value 0..n): the same corners, without looping over 10**20 tiles (issue 26)
+    T = min(max(int(p.tiling), 1), max(nr, nc, 1))
     rows, cols = _tile_edges(nr, T), _tile_edges(nc, T)
     keep: list[np.ndarray] = []
     for ti in range(T):
@@ -313,7 +318,9 @@ def _select_tile(kern: Any, x: np.ndarray, y: np.ndarray, c: np.ndarray, nfeat: 
     the corners accepted, strongest first."""
     order = np.argsort(-c, kind="stable")
     if p.distance > 0 and order.size:
-        cell = max(int(math.ceil(p.distance)), 1)
+        # a cell as large as the image is one cell holding every candidate, as any larger
+        # (distance=1e300 overflowed int64; atheris harris harness, issue 26)
+        cell = max(min(int(math.ceil(p.distance)), max(nr, nc)), 1)
         n = np.int64(min(nfeat, order.size))
         idx = kern.select_separated(
             np.ascontiguousarray(x[order], dtype=np.int64),
