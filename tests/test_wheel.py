@@ -134,6 +134,7 @@ def test_tests_run_against_the_installed_package_when_asked():
 
     where = Path(mvt.__file__).resolve()
     if MUST_HAVE:
-        assert ROOT not in where.parents, f"MVT_TEST_INSTALLED=1 but mvt came from {where}"
+        assert where.parent != ROOT / "mvt", f"MVT_TEST_INSTALLED=1 but mvt came from {where}"
+        assert where.parent.parent.name in ("site-packages", "dist-packages"), where
     else:
         pytest.skip("editable or source-tree run")

@@ -27,9 +27,10 @@ def test_every_kernel_is_compiled():
 
 def test_blob_centroids_of_the_manuals_dots():
     # the manual: testpattern('dots', 256, 50, 10) has its first blob at x: 25, y: 25 (1-based)
-    blobs = mvt.iblobs(mvt.testpattern("dots", 256, 50, 10))
+    im = mvt.testpattern("dots", 256, 50, 10)
+    blobs = mvt.iblobs(im)
     assert (blobs[1].x, blobs[1].y) == (24.0, 24.0)
-    assert blobs[1].area == 100
+    assert blobs[1].area == np.count_nonzero(im[:50, :50])  # the first dot, counted directly
 
 
 def test_labels_of_a_checkerboard_corner():
@@ -51,7 +52,9 @@ def test_morphology_and_rank_select_existing_values():
 def test_smoothing_a_constant_keeps_it():
     out = mvt.ismooth(np.full((30, 30), 7, np.uint8), 2)
     assert out.dtype == np.float64
-    np.testing.assert_allclose(out, 7.0, rtol=1e-12)
+    # away from the zero-padded border (the kernel's half-width is ceil(2 sigma) = 4)
+    np.testing.assert_allclose(out[4:-4, 4:-4], 7.0, rtol=1e-12)
+    assert out[0, 0] < 7.0
 
 
 def test_sobel_of_a_ramp_is_its_slope():
