@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import mvt
-from mvt.data import path as data_path
 from mvt._kernels import load
+from mvt.data import path as data_path
 from mvt.io import FormatError
 
 shapes = st.tuples(st.integers(1, 12), st.integers(1, 12))
