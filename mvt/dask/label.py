@@ -32,7 +32,7 @@ import numpy as np
 
 from .._kernels import load
 from .._util import check_real, describe
-from ..features.blobs import _FIELDS, _range
+from ..features.blobs import _FIELDS, _range, _region_sums
 from ..features.moments import _ellipse
 from ..segmentation.label import _as_kernel_image, _check_connect
 from ._core import as_dask_image, da, dask, one_thread
@@ -291,16 +291,7 @@ def _block_moments(block: np.ndarray, connect: int, table: np.ndarray, r0: int, 
                    greyscale: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(labels, sums (k, 6) in image coordinates, boxes (k, 4)) of one block's regions."""
     lab, n, _, _ = _label_block(block, connect)
-    k = load("_moments")
-    if greyscale:
-        wt = np.ascontiguousarray(block, dtype=np.float64)
-        if not np.isfinite(wt).all() or (wt < 0).any():
-            raise ValueError("iblobs: with greyscale=True argument 'im' must have finite "
-                             "values >= 0 (they are weights)")
-        m, box = k.moments_weighted(lab, n, wt)
-    else:
-        m, box = k.moments(lab, n)
-    m, box = m[1:], box[1:]
+    m, box = _region_sums(lab, n, block, greyscale)
     # sums about the block origin, shifted to image coordinates in float64
     m00, m10, m01, m20, m02, m11 = m.T
     x0, y0 = float(c0), float(r0)

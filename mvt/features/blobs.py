@@ -35,6 +35,27 @@ def _range(v: Any, name: str) -> tuple[float, float]:
     return lo, hi
 
 
+
+def _region_sums(labels: np.ndarray, n: int, img: np.ndarray, greyscale: bool,
+                backend: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The moment sums ``(m00, m10, m01, m20, m02, m11)`` (``(n, 6)``) and bounding boxes
+    (``(n, 4)``) of regions ``1..n`` of ``labels``, each pixel weighted by ``img`` where
+    ``greyscale`` (the weights must be finite and >= 0), else by 1; shared with
+    :mod:`mvt.dask`, which sums each block about its own origin."""
+    from .._kernels import load
+
+    k = load("_moments", backend)
+    if greyscale:
+        wt = np.ascontiguousarray(img, dtype=np.float64)
+        if not np.isfinite(wt).all() or (wt < 0).any():
+            raise ValueError("iblobs: with greyscale=True argument 'im' must have finite values "
+                             ">= 0 (they are weights)")
+        m, box = k.moments_weighted(labels, n, wt)
+    else:
+        m, box = k.moments(labels, n)
+    return m[1:], box[1:]
+
+
 def iblobs(
     im: Any,
     connect: int = 4,
@@ -145,19 +166,8 @@ def iblobs(
     if backend is not None:
         check_choice(backend, BACKENDS, "iblobs", "backend")
 
-    from .._kernels import load
-
-    k = load("_moments", backend)
     labels, n, parents = ilabel(img, connect, backend=backend)
-    if greyscale:
-        wt = np.ascontiguousarray(img, dtype=np.float64)
-        if not np.isfinite(wt).all() or (wt < 0).any():
-            raise ValueError("iblobs: with greyscale=True argument 'im' must have finite values "
-                             ">= 0 (they are weights)")
-        m, box = k.moments_weighted(labels, n, wt)
-    else:
-        m, box = k.moments(labels, n)
-    m, box = m[1:], box[1:]
+    m, box = _region_sums(labels, n, img, bool(greyscale), backend)
     m00, m10, m01, m20, m02, m11 = m.T
     x, y, a, b, theta = _ellipse(m00, m10, m01, m20, m02, m11, aspect)
     with np.errstate(divide="ignore", invalid="ignore"):

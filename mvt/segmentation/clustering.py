@@ -12,10 +12,6 @@ from .._util import check_array, check_int, describe, log
 
 __all__ = ["KMeans", "kmeans"]
 
-# Distances are computed for this many samples at a time, so memory stays O(chunk x N).
-_CHUNK = 1 << 16
-
-
 class KMeans(NamedTuple):
     """The result of :func:`kmeans`: ``(centres, labels)``."""
 
@@ -45,55 +41,18 @@ def _maximin(data: np.ndarray, n: int) -> np.ndarray:
     return np.array(centres, dtype=np.float64)
 
 
-def _assign(data: np.ndarray, centres: np.ndarray) -> np.ndarray:
-    # index of the nearest centre (Euclidean); ties go to the lower index (argmin)
-    out = np.empty(data.shape[0], dtype=np.intp)
-    for s in range(0, data.shape[0], _CHUNK):
-        block = data[s:s + _CHUNK]
-        d2 = ((block[:, np.newaxis, :] - centres[np.newaxis, :, :]) ** 2).sum(axis=2)
-        out[s:s + _CHUNK] = np.argmin(d2, axis=1)
-    return out
-
-
 def _lloyd(data: np.ndarray, weights: np.ndarray | None, centres: np.ndarray, max_iter: int,
            progress: Callable[[int, int], Any] | None) -> tuple[np.ndarray, np.ndarray]:
-    """Lloyd iterations on ``data`` (M, d) with optional sample weights (counts)."""
+    """Lloyd iterations on ``data`` (M, d) with optional sample weights (counts).
+
+    Each step is the kernel ``_kmeans.assign``: one pass over the data per iteration instead of
+    several over k-times-larger arrays (at 2048x2048 float64 grey, k = 4: see the kernel), the
+    same labels and centres as the NumPy form bit for bit (the kernel says why). With the
+    interpreted kernels (the ``python`` backend, for testing kernel sources) the step is the
+    NumPy form itself."""
     from .._kernels import BACKEND, load
 
-    if BACKEND != "python":
-        return _lloyd_kernel(load("_kmeans"), data, weights, centres, max_iter, progress)
-    n, d = centres.shape
-    w = np.ones(data.shape[0]) if weights is None else weights
-    labels = _assign(data, centres)
-    t0 = last_log = time.monotonic()
-    for it in range(1, max_iter + 1):
-        total = np.bincount(labels, weights=w, minlength=n)
-        sums = np.stack([np.bincount(labels, weights=w * data[:, j], minlength=n)
-                         for j in range(d)], axis=1)
-        new = centres.copy()
-        full = total > 0  # an empty cluster keeps its centre
-        new[full] = sums[full] / total[full][:, np.newaxis]
-        new_labels = _assign(data, new)
-        changed = int(np.count_nonzero(new_labels != labels))
-        if progress is not None:
-            progress(it, changed)
-        now = time.monotonic()
-        if now - t0 > 2.0 and now - last_log > 1.0:
-            log.info("kmeans: iteration %d, %d samples changed cluster", it, changed)
-            last_log = now
-        if np.array_equal(new, centres) and changed == 0:
-            return new, labels
-        centres, labels = new, new_labels
-    log.warning("kmeans: no convergence after %d iterations", max_iter)
-    return centres, labels
-
-
-def _lloyd_kernel(k: Any, data: np.ndarray, weights: np.ndarray | None, centres: np.ndarray,
-                  max_iter: int, progress: Callable[[int, int], Any] | None
-                  ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`_lloyd` with the compiled step ``_kmeans.assign``: one pass over the data per
-    iteration instead of several over k-times-larger arrays (at 2048x2048 float64 grey, k = 4:
-    see the kernel), the same labels and centres bit for bit (the kernel says why)."""
+    k = load("_kmeans", "numpy" if BACKEND == "python" else None)
     n, d = centres.shape
     data = np.ascontiguousarray(data, dtype=np.float64)
     w = np.empty(0) if weights is None else np.ascontiguousarray(weights, dtype=np.float64)
