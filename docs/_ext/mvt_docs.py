@@ -65,7 +65,7 @@ HELPERS = {
 }
 RUNTIME = "runtime"
 RUNTIME_TITLE = "Backend and threads"
-GENERATED = ["reference", "validation", "guides", "performance.rst", "matlab.rst",
+GENERATED = ["reference", "validation", "guides", "performance.rst", "performance", "matlab.rst",
              "differences.md"]
 # notebooks whose pages note what needs a running kernel (widget state shows without one)
 KERNEL_NOTE = {
