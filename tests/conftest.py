@@ -11,13 +11,20 @@
 from __future__ import annotations
 
 import os
+import sys
 import warnings
+from pathlib import Path
 
 import matplotlib
 import pytest
 from hypothesis import HealthCheck, settings
 
 matplotlib.use("Agg")  # headless: figures are drawn, never shown
+
+# The repository's own packages that tests import (benchmarks, coursework), found after every
+# installed one: against an installed wheel (make test MVT_TEST_WHEEL=1) the tree's mvt/ must
+# not shadow the installed mvt.
+sys.path.append(str(Path(__file__).resolve().parents[1]))
 
 # make sanitize (.ci/sanitize, docs/security.md) preloads the ASan/UBSan runtime into this
 # process only: not into Chromium, Node, Jupyter or netpbm children, which inherit os.environ.

@@ -291,3 +291,10 @@ def test_laplace_kernel_backends_agree(backend, shape):
     load("_laplace", "python").laplace(p, ref)
     np.testing.assert_array_equal(out, ref)
     np.testing.assert_allclose(out, same(p[1:-1, 1:-1], mvt.klaplace()), atol=1e-12)
+
+
+def test_ishrink_with_a_step_past_the_image_keeps_its_first_pixel():
+    # found by the parameter fuzz: N = 1e20 overflowed the kernel's C long
+    im = np.arange(12.0).reshape(3, 4)
+    np.testing.assert_array_equal(mvt.ishrink(im, 1.0, 10**20), mvt.ishrink(im, 1.0, 4))
+    assert mvt.ishrink(im, 1.0, 10**20).shape == (1, 1)

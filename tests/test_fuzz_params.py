@@ -59,6 +59,9 @@ else:
     EXAMPLES = 1000 if os.environ.get("MVT_FUZZ_EXAMPLES") else 12
 # One call on at most 12x12 pixels takes milliseconds; under the sanitizers tens of them.
 CALL_SECONDS = float(os.environ.get("MVT_FUZZ_CALL_SECONDS", "20"))
+# make test draws the same few examples every run (a red CI is never a new random draw); the
+# fuzz runs draw fresh ones
+DERANDOMIZE = not (os.environ.get("MVT_FUZZ_PARAM_EXAMPLES") or os.environ.get("MVT_FUZZ_EXAMPLES"))
 HERE = Path(__file__).resolve().parent
 
 EXCLUDED = {
@@ -507,7 +510,7 @@ def _small(args) -> bool:
 def test_fuzz_params(name, worker):
     strategy, options = CASES[name]
 
-    @settings(max_examples=EXAMPLES, deadline=None, database=None,
+    @settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=DERANDOMIZE,
               suppress_health_check=list(HealthCheck))
     @given(strategy)
     def run(case):

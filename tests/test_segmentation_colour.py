@@ -126,3 +126,9 @@ def test_errors():
         mvt.trainseg(im, mask=np.ones((2, 2), bool))
     with pytest.raises(TypeError, match="rgmap_add: argument 'map'"):
         rgmap_add([[0]], im, [[0, 0]])
+
+
+def test_colordistance_refuses_a_ragged_pair_by_name():
+    # found by the parameter fuzz: NumPy's own message named neither function nor argument
+    with pytest.raises(TypeError, match="colordistance: argument 'rg'"):
+        mvt.colordistance(np.zeros((1, 1, 3), bool), [1, [2]])

@@ -417,5 +417,8 @@ def ishrink(im: Any, sigma: float = 2, N: int = 2) -> np.ndarray:
     im = check_image(im, "ishrink")
     sigma = check_real(sigma, "ishrink", "sigma", positive=True)
     N = check_int(N, "ishrink", "N", min=1)
+    # a step past the image keeps only its first pixel, as the image's own size does; the
+    # kernel takes the step as a C long
+    N = min(N, max(im.shape[0], im.shape[1], 1))
     g = _gauss1d(sigma, "ishrink")
     return separable(im, g, g, step=N)   # only the kept pixels are computed

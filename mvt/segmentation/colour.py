@@ -87,10 +87,10 @@ def colordistance(rgb: Any, rg: Any) -> np.ndarray:
     array([[0.    , 1.4142,    nan]])
     """
     im = _rgb(rgb, "colordistance")
-    if isinstance(rg, (str, bytes)) or np.size(rg) != 2:
+    if isinstance(rg, (str, bytes)) or (pair := as_array(rg, "colordistance", "rg")).size != 2:
         raise ValueError(f"colordistance: argument 'rg' must be a pair (r, g), got {describe(rg)}")
-    r0 = check_real(np.ravel(rg)[0], "colordistance", "rg[0]")
-    g0 = check_real(np.ravel(rg)[1], "colordistance", "rg[1]")
+    r0 = check_real(pair.ravel()[0], "colordistance", "rg[0]")
+    g0 = check_real(pair.ravel()[1], "colordistance", "rg[1]")
     r, g, black = _chromaticity(im)
     d = np.hypot(r - r0, g - g0)
     d[black] = np.nan
