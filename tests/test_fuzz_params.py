@@ -89,17 +89,12 @@ class WorkerProcess:
         self.stop()
         if self.log is not None:
             self.log.close()
-        env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join([str(HERE), str(HERE.parent),
-                                             env.get("PYTHONPATH", "")])
-        preload = env.get("MVT_SANITIZE_PRELOAD")
-        if preload:                      # make sanitize: the worker is a process under test
-            env["LD_PRELOAD"] = preload
+        env = _child_env()
         self.log = tempfile.TemporaryFile()  # noqa: SIM115 - the worker's stderr, for reports
         self.proc = subprocess.Popen(
             [sys.executable, "-c", "import fuzz_params_worker as w; w.main()"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log, env=env,
-            cwd=str(HERE.parent))
+            cwd=str(HERE))
         kind, backend = self.recv(120)
         assert kind == "ready"
         self.backend = backend
@@ -526,8 +521,13 @@ def test_fuzz_params(name, worker):
 
 
 def _child_env() -> dict:
-    """The environment of a Python child under test: under make sanitize, with the runtime."""
+    """The environment of a Python child under test: this folder (the worker) and the folder of
+    the mvt under test (a source tree, an editable build or an installed wheel: never the
+    repository's root in front of an installed mvt) on its path; under make sanitize, with the
+    runtime. Run it from this folder (``cwd=HERE``), which holds no mvt."""
     env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(
+        [str(HERE), str(Path(mvt.__file__).resolve().parents[1]), env.get("PYTHONPATH", "")])
     if env.get("MVT_SANITIZE_PRELOAD"):
         env["LD_PRELOAD"] = env["MVT_SANITIZE_PRELOAD"]
     return env
@@ -619,7 +619,7 @@ def test_huge_repeat_counts_finish(func):
             f"c = mvt.{func}(im, [[0, 0, 1]], 10**20 + 3, edge='wrap'); "
             "assert np.array_equal(a, b) and c.shape == im.shape; print('ok')")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=120, cwd=str(HERE.parent), env=_child_env())
+                         timeout=120, cwd=str(HERE), env=_child_env())
     assert out.stdout.strip() == "ok", out.stderr
 
 
@@ -682,7 +682,7 @@ def test_hough_votes_of_far_points_stay_inside_the_accumulator():
     # found by the atheris hough harness under ASan: a point at 4e42 made int(d) overflow
     # int64 in the compiled kernel, a negative row, and a write before the accumulator
     out = subprocess.run([sys.executable, "-c", HOUGH_FAR], capture_output=True, text=True,
-                         timeout=300, cwd=str(HERE.parent), env=_child_env())
+                         timeout=300, cwd=str(HERE), env=_child_env())
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
 
 

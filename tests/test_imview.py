@@ -2,20 +2,28 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+import mvt
+
+# a child that imports the mvt under test (installed, editable or this tree), from a folder
+# that holds no other
+OUTSIDE = tempfile.gettempdir()
+ENV = dict(os.environ, PYTHONPATH=str(Path(mvt.__file__).resolve().parents[1]))
 
 
 def test_widgets_do_not_import_display():
     pytest.importorskip("anywidget")
     code = ("import sys, mvt.widgets; "
             "print(sorted(m for m in sys.modules if m.startswith('mvt.display')))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-c", code], cwd=OUTSIDE, env=ENV, capture_output=True,
+                         text=True,
                          check=True).stdout
     assert out.strip() == "[]"
 
@@ -23,7 +31,8 @@ def test_widgets_do_not_import_display():
 def test_imview_imports_neither_display_nor_widgets():
     code = ("import sys, mvt._imview; print(sorted(m for m in sys.modules "
             "if m.startswith(('mvt.display', 'mvt.widgets'))))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-c", code], cwd=OUTSIDE, env=ENV, capture_output=True,
+                         text=True,
                          check=True).stdout
     assert out.strip() == "[]"
 
