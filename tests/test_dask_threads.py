@@ -100,5 +100,9 @@ def test_import_mvt_does_not_import_dask():
     code = ("import sys, mvt; mvt.ilabel; mvt.ismooth; mvt.get_num_threads(); "
             "assert not any(m == 'dask' or m.startswith('dask.') for m in sys.modules), "
             "'dask imported'; assert 'mvt.dask' not in sys.modules")
-    subprocess.run([sys.executable, "-c", code], check=True,
-                   cwd=pathlib.Path(__file__).resolve().parents[1])
+    # the mvt under test (installed, editable or a source tree), from a folder with no other
+    import os
+    import tempfile
+
+    env = dict(os.environ, PYTHONPATH=str(pathlib.Path(mvt.__file__).resolve().parents[1]))
+    subprocess.run([sys.executable, "-c", code], check=True, env=env, cwd=tempfile.gettempdir())
