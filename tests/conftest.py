@@ -102,3 +102,12 @@ def dask_threads():
     dask = pytest.importorskip("dask")
     with dask.config.set(scheduler="threads"):
         yield
+
+
+def pytest_collection_modifyitems(config, items):
+    # The tests that drive Chromium (tests/browser, the site's tests) first: Playwright's sync
+    # API refuses to start once a test has left an asyncio loop running in this thread, as the
+    # suite's later notebook, grading and Dask tests may.
+    items.sort(key=lambda item: 0 if ("browser" in item.path.parts
+                                      or item.path.name == "test_docs.py") else 1)
+

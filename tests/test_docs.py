@@ -76,7 +76,7 @@ def test_build_writes_the_site(site):
                  "validation/index.html", "performance.html", "matlab.html",
                  "differences.html", "install.html", "guides/index.html"):
         assert (site / page).is_file(), page
-    assert len(list((site / "guides").glob("0*.html"))) == len(
+    assert len(list((site / "guides").glob("[0-9][0-9]-*.html"))) == len(
         list((ROOT / "notebooks").glob("*.ipynb")))
 
 

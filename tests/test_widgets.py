@@ -39,10 +39,11 @@ def png_pixels(data: bytes) -> np.ndarray:
 
 
 def test_every_asset_is_installed():
-    text = (WIDGETS / "meson.build").read_text()
-    listed = set(re.findall(r"'([^']+)'", text))
-    present = {p.name for p in WIDGETS.iterdir() if p.suffix in (".js", ".css", ".py")}
+    source = Path(__file__).resolve().parents[1] / "mvt" / "widgets"
+    listed = set(re.findall(r"'([^']+)'", (source / "meson.build").read_text()))
+    present = {p.name for p in source.iterdir() if p.suffix in (".js", ".css", ".py")}
     assert present <= listed
+    assert present <= {p.name for p in WIDGETS.iterdir()}  # the mvt under test has them all
 
 
 def test_esm_is_the_shared_view_plus_the_widget():
