@@ -31,8 +31,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._kernels import load
-from .._util import check_real, describe
-from ..features.blobs import _FIELDS, _range, _region_sums
+from ..features.blobs import _FIELDS, _check_filters, _region_sums
 from ..features.moments import _ellipse
 from ..segmentation.label import _as_kernel_image, _check_connect
 from ._core import as_dask_image, da, dask, one_thread
@@ -395,17 +394,8 @@ def iblobs(im: Any, connect: int = 4, area: tuple[float, float] | None = None,
     import dask.dataframe as dd
 
     im, connect = _check(im, connect, "iblobs")
-    amin, amax = _range(area, "area")
-    smin, smax = _range(shape, "shape")
-    if touch is not None and not isinstance(touch, (bool, np.bool_)):
-        if touch in (0, 1):
-            touch = bool(touch)
-        else:
-            raise TypeError(f"iblobs: argument 'touch' must be True, False or None, "
-                            f"got {describe(touch)}")
-    if not isinstance(greyscale, (bool, np.bool_, int)):
-        raise TypeError(f"iblobs: argument 'greyscale' must be a bool, got {describe(greyscale)}")
-    aspect = check_real(aspect, "iblobs", "aspect", positive=True)
+    (amin, amax), (smin, smax), touch, aspect = _check_filters(area, shape, touch, greyscale,
+                                                               aspect)
     plan = _plan(im, connect)
     blocks = im.to_delayed().ravel()
     moments = one_thread(_block_moments)

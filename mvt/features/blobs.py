@@ -36,6 +36,22 @@ def _range(v: Any, name: str) -> tuple[float, float]:
 
 
 
+def _check_filters(area: Any, shape: Any, touch: Any, greyscale: Any, aspect: Any
+                   ) -> tuple[tuple[float, float], tuple[float, float], bool | None, float]:
+    """iblobs' filter arguments checked (shared with :mod:`mvt.dask`): the area and shape
+    ranges, ``touch`` as a bool or None, and ``aspect``."""
+    ranges = _range(area, "area"), _range(shape, "shape")
+    if touch is not None and not isinstance(touch, (bool, np.bool_)):
+        if touch in (0, 1):
+            touch = bool(touch)
+        else:
+            raise TypeError(f"iblobs: argument 'touch' must be True, False or None, "
+                            f"got {describe(touch)}")
+    if not isinstance(greyscale, (bool, np.bool_, int)):
+        raise TypeError(f"iblobs: argument 'greyscale' must be a bool, got {describe(greyscale)}")
+    return (*ranges, touch, check_real(aspect, "iblobs", "aspect", positive=True))
+
+
 def _region_sums(labels: np.ndarray, n: int, img: np.ndarray, greyscale: bool,
                 backend: str | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The moment sums ``(m00, m10, m01, m20, m02, m11)`` (``(n, 6)``) and bounding boxes
@@ -152,17 +168,8 @@ def iblobs(
 
     img = check_image(im, "iblobs", ndim=(2,))
     connect = _check_connect(connect, "iblobs")
-    amin, amax = _range(area, "area")
-    smin, smax = _range(shape, "shape")
-    if touch is not None and not isinstance(touch, (bool, np.bool_)):
-        if touch in (0, 1):
-            touch = bool(touch)
-        else:
-            raise TypeError(f"iblobs: argument 'touch' must be True, False or None, "
-                            f"got {describe(touch)}")
-    if not isinstance(greyscale, (bool, np.bool_, int)):
-        raise TypeError(f"iblobs: argument 'greyscale' must be a bool, got {describe(greyscale)}")
-    aspect = check_real(aspect, "iblobs", "aspect", positive=True)
+    (amin, amax), (smin, smax), touch, aspect = _check_filters(area, shape, touch, greyscale,
+                                                               aspect)
     if backend is not None:
         check_choice(backend, BACKENDS, "iblobs", "backend")
 
