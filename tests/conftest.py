@@ -105,9 +105,9 @@ def dask_threads():
 
 
 def pytest_collection_modifyitems(config, items):
-    # The tests that drive Chromium (tests/browser, the site's tests) first: Playwright's sync
-    # API refuses to start once a test has left an asyncio loop running in this thread, as the
-    # suite's later notebook, grading and Dask tests may.
-    items.sort(key=lambda item: 0 if ("browser" in item.path.parts
-                                      or item.path.name == "test_docs.py") else 1)
+    # The tests that drive Chromium first, the site's and then tests/browser: Playwright's sync
+    # API refuses to start while another Playwright is open in this thread, or once a test has
+    # left an asyncio loop running in it, as the later notebook, grading and Dask tests may.
+    items.sort(key=lambda item: 0 if item.path.name == "test_docs.py"
+               else 1 if "browser" in item.path.parts else 2)
 

@@ -212,7 +212,10 @@ def server(site):
         proc.wait(timeout=10)
 
 
-@pytest.fixture(scope="session")
+# one module's Playwright at a time: the sync API will not start a second one in this thread
+# while tests/browser's is open, so this one closes when the module's tests are done (they run
+# first, tests/conftest.py)
+@pytest.fixture(scope="module")
 def browser():
     _need_browser()
     from playwright.sync_api import sync_playwright
