@@ -163,8 +163,11 @@ def test_labelling_runs_pairs_and_enclosure_match(ref, seed):
     _same("_label", "row_runs", ref, flat, 13, 17)
     start, end, value, rowptr = load("_label", "python").row_runs(flat, 13, 17)
     for join in ("runs4", "runs8"):
-        _same("_label", join, ref, start, end, value, rowptr, 13, 17)
-        _, n, pa, pb = getattr(load("_label", "python"), join)(start, end, value, rowptr, 13, 17)
+        out = np.full(13 * 17, -1, np.int32)
+        _same("_label", join, ref, start, end, value, rowptr, 13, 17, out, outs=(6,))
+        n, pa, pb = getattr(load("_label", "python"), join)(start, end, value, rowptr, 13, 17,
+                                                          out)
+        assert out.min() == 1 and out.max() == n     # every pixel written
         _same("_regions", "enclosure", ref, pa, pb, int(n))
 
 

@@ -18,8 +18,8 @@ gigabytes per instantiation.)
 
 #pythran export row_runs(uint8[:], int, int)
 #pythran export row_runs(int64[:], int, int)
-#pythran export runs4(int32[:], int32[:], int64[:], int32[:], int, int)
-#pythran export runs8(int32[:], int32[:], int64[:], int32[:], int, int)
+#pythran export runs4(int32[:], int32[:], int64[:], int32[:], int, int, int32[:])
+#pythran export runs8(int32[:], int32[:], int64[:], int32[:], int, int, int32[:])
 import numpy as np
 
 
@@ -54,10 +54,11 @@ def row_runs(im, h, w):
     return start[:k], end[:k], value[:k], rowptr
 
 
-def runs4(start, end, value, rowptr, h, w):
+def runs4(start, end, value, rowptr, h, w, out):
     """4-connected regions of the runs from :func:`row_runs`.
 
-    Returns ``(labels, n, pa, pb)``: the flattened int32 label image (1..n), the number of
+    Writes the flattened int32 label image (1..n) into ``out`` (h * w; the wrapper allocates it,
+    so that a large one gets NumPy's huge pages) and returns ``(n, pa, pb)``: the number of
     regions and the int64 adjacency pairs ``(pa[e], pb[e])`` of different regions (0: outside).
     """
     nr = rowptr[h]
@@ -109,7 +110,6 @@ def runs4(start, end, value, rowptr, h, w):
             uf[i] = n
         else:
             uf[i] = uf[uf[i]]
-    out = np.empty(h * w, dtype=np.int32)
     for r in range(h):
         p = r * w
         for i in range(rowptr[r], rowptr[r + 1]):
@@ -132,10 +132,10 @@ def runs4(start, end, value, rowptr, h, w):
         pb[t] = uf[rowptr[r]]
         pb[t + 1] = uf[rowptr[r + 1] - 1]
         t += 2
-    return out, n, pa, pb
+    return n, pa, pb
 
 
-def runs8(start, end, value, rowptr, h, w):
+def runs8(start, end, value, rowptr, h, w, out):
     """8-connected regions of the runs from :func:`row_runs`; returns as :func:`runs4`."""
     nr = rowptr[h]
     uf = np.empty(nr, dtype=np.int32)
@@ -186,7 +186,6 @@ def runs8(start, end, value, rowptr, h, w):
             uf[i] = n
         else:
             uf[i] = uf[uf[i]]
-    out = np.empty(h * w, dtype=np.int32)
     for r in range(h):
         p = r * w
         for i in range(rowptr[r], rowptr[r + 1]):
@@ -209,4 +208,4 @@ def runs8(start, end, value, rowptr, h, w):
         pb[t] = uf[rowptr[r]]
         pb[t + 1] = uf[rowptr[r + 1] - 1]
         t += 2
-    return out, n, pa, pb
+    return n, pa, pb

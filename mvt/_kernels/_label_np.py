@@ -32,7 +32,7 @@ def row_runs(im: np.ndarray, h: int, w: int) -> tuple[np.ndarray, np.ndarray, np
 
 
 def _join(start: np.ndarray, end: np.ndarray, value: np.ndarray, rowptr: np.ndarray, h: int,
-          w: int, eight: bool) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
+          w: int, eight: bool, out: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
     nr = int(rowptr[h])
     row = np.repeat(np.arange(h, dtype=np.int64), np.diff(rowptr))
     gs = row * w + start                     # runs as row-major pixel intervals [gs, ge)
@@ -60,7 +60,7 @@ def _join(start: np.ndarray, end: np.ndarray, value: np.ndarray, rowptr: np.ndar
     rank = np.empty(ids.size, dtype=np.int32)
     rank[np.argsort(first, kind="stable")] = np.arange(1, ids.size + 1, dtype=np.int32)
     uf = rank[comp]
-    out = np.repeat(uf, end - start)
+    out[:] = np.repeat(uf, end - start)
     # adjacency pairs: neighbours along a row, then the touching runs of different value
     # (in the kernel's order), then the border regions
     hor = np.flatnonzero(start[1:] != 0)
@@ -70,16 +70,16 @@ def _join(start: np.ndarray, end: np.ndarray, value: np.ndarray, rowptr: np.ndar
                              np.stack([rowptr[:-1], rowptr[1:] - 1], axis=1).ravel()])
     pa = np.concatenate([uf[qa], np.zeros(border.size, dtype=np.int64)]).astype(np.int64)
     pb = np.concatenate([uf[qb], uf[border]]).astype(np.int64)
-    return out, int(ids.size), pa, pb
+    return int(ids.size), pa, pb
 
 
 def runs4(start: np.ndarray, end: np.ndarray, value: np.ndarray, rowptr: np.ndarray, h: int,
-          w: int) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
-    """4-connected regions of the runs, as ``_label.runs4``: ``(labels, n, pa, pb)``."""
-    return _join(start, end, value, rowptr, h, w, False)
+          w: int, out: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
+    """4-connected regions of runs, as ``_label.runs4``: fills ``out``, gives ``(n, pa, pb)``."""
+    return _join(start, end, value, rowptr, h, w, False, out)
 
 
 def runs8(start: np.ndarray, end: np.ndarray, value: np.ndarray, rowptr: np.ndarray, h: int,
-          w: int) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
-    """8-connected regions of the runs, as ``_label.runs8``: ``(labels, n, pa, pb)``."""
-    return _join(start, end, value, rowptr, h, w, True)
+          w: int, out: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
+    """8-connected regions of runs, as ``_label.runs8``: fills ``out``, gives ``(n, pa, pb)``."""
+    return _join(start, end, value, rowptr, h, w, True, out)

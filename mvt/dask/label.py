@@ -75,11 +75,12 @@ def _label_block(block: np.ndarray, connect: int, runs: bool = False) -> Any:
     k = load("_label")
     start, end, value, rowptr = k.row_runs(_as_kernel_image(block).ravel(), h, w)
     join = k.runs8 if connect == 8 else k.runs4
-    flat, n, pa, pb = join(start, end, value, rowptr, h, w)
+    labels = np.empty((h, w), np.int32)
+    n, pa, pb = join(start, end, value, rowptr, h, w, labels.reshape(-1))
     if not runs:
-        return flat.reshape(h, w), int(n), pa, pb
+        return labels, int(n), pa, pb
     row = np.repeat(np.arange(h, dtype=np.int64), np.diff(rowptr))
-    return flat.reshape(h, w), int(n), pa, pb, row * w + start
+    return labels, int(n), pa, pb, row * w + start
 
 
 def _codes(a: np.ndarray) -> np.ndarray:

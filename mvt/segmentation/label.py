@@ -12,7 +12,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._kernels import BACKENDS
-from .._util import check_choice, check_image, describe
+from .._util import check_choice, check_image, describe, new_image
 
 __all__ = ["Labels", "ilabel"]
 
@@ -151,6 +151,7 @@ def ilabel(im: Any, connect: int = 4, *, backend: str | None = None) -> Labels:
     k = load("_label", backend)
     start, end, value, rowptr = k.row_runs(_as_kernel_image(im).ravel(), h, w)
     join = k.runs8 if connect == 8 else k.runs4
-    flat, n, pa, pb = join(start, end, value, rowptr, h, w)
+    labels = new_image((h, w), np.int32)
+    n, pa, pb = join(start, end, value, rowptr, h, w, labels.reshape(-1))
     parents = load("_regions", backend).enclosure(pa, pb, int(n))[1:]
-    return Labels(flat.reshape(h, w), int(n), parents)
+    return Labels(labels, int(n), parents)
