@@ -485,6 +485,27 @@ def test_irank_network_every_order_5x5(backend, edge, dtype):
         np.testing.assert_array_equal(_irank(im, order, se, 256, edge, backend), expected)
 
 
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float64])
+@pytest.mark.parametrize("shape", [(23, 17), (9, 130), (40, 61)])
+def test_irank_network_in_bands_and_threads(backend, dtype, shape, monkeypatch):
+    # select_net does several output rows per pass (rank._work_layout: 2048 // 64 = 32 rows
+    # of a 17-wide uint8 image, 3 of a 130-wide float64 one, as int32 indices): bands of
+    # other heights, on 1 to 7 threads, must end their last pass where their rows end
+    from mvt import _kernels
+
+    monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
+    im = image(dtype, shape, seed=shape[1])
+    se = np.ones((5, 5))
+    expected = brute(im, se, lambda v: np.sort(v)[12], "border", dtype)
+    previous = mvt.get_num_threads()
+    try:
+        for threads in (1, 2, 3, 7):
+            mvt.set_num_threads(threads)
+            np.testing.assert_array_equal(_irank(im, 13, se, 256, "border", backend), expected)
+    finally:
+        mvt.set_num_threads(previous)
+
+
 def test_irank_network_and_histogram_agree_on_an_image(backend):
     # the 5x5 median of a real image both ways: edge 'none' takes the histogram, 'border' the
     # network, and away from the border the two edge modes agree

@@ -25,9 +25,9 @@ compare-exchange is one vectorised pass over a row. See that function.
 #pythran export rank_runs(uint8[:,:] order(C), int64[:,:] order(C), int, int, int, int, int, uint8[:,:] order(C))  # noqa: E501
 #pythran export rank_runs(uint16[:,:] order(C), int64[:,:] order(C), int, int, int, int, int, uint16[:,:] order(C))  # noqa: E501
 #pythran export rank_runs(int32[:,:] order(C), int64[:,:] order(C), int, int, int, int, int, int32[:,:] order(C))  # noqa: E501
-#pythran export select_net(uint8[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),int,int,uint8[:,:] order(C))  # noqa: E501
-#pythran export select_net(uint16[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),int,int,uint16[:,:] order(C))  # noqa: E501
-#pythran export select_net(int32[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),int,int,int32[:,:] order(C))  # noqa: E501
+#pythran export select_net(uint8[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),uint8[:],int,int,int,uint8[:,:] order(C))  # noqa: E501
+#pythran export select_net(uint16[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),uint16[:],int,int,int,uint16[:,:] order(C))  # noqa: E501
+#pythran export select_net(int32[:,:] order(C),int64[:],int64[:],int64[:],int64[:,:] order(C),int32[:],int,int,int,int32[:,:] order(C))  # noqa: E501
 import numpy as np
 
 
@@ -108,18 +108,30 @@ def rank_runs(a, runs, nbins, shift, order, total, sentinel, out):
     return empty
 
 
-def select_net(a, rowmap, left, right, prog, nrows, top, out):
-    """out[y, :] = row ``top`` of ``t`` after running ``prog`` on the padded rows y .. y+n-1.
+def select_net(a, rowmap, left, right, prog, t, stride, nb, top, out):
+    """out[y, :] = row ``top`` of the work rows after ``prog`` ran on the padded rows y .. y+n-1.
 
     The padded image is not made: padded row ``r`` is image row ``rowmap[r]``, its first
     ``len(left)`` samples are the image columns ``left`` and its last ``len(right)`` the
     columns ``right`` (as ``mvt.morphology._window.pad_maps`` says; no fill value, so not for
-    edge 'none'). For each output row the n padded rows are copied into rows 0 .. n-1 of the
-    work array ``t`` (``nrows`` rows) and every instruction ``(code, d, s, shift, shrink)`` of
-    ``prog`` is applied to the first ``wp - shrink`` samples of its rows, ``wp`` being the
-    padded width: code 0 compare-exchange (``t[d] = min``, ``t[s] = max``), 1 only the
-    minimum into ``t[d]``, 2 only the maximum into ``t[s]``, 3 copy ``t[d, x] = t[s, x +
-    shift]``. Only ``min``/``max`` of two samples: exact for every dtype.
+    edge 'none'). ``nb`` output rows are done at once: work row ``i`` (one per wire of the
+    program) is ``t[i * nb * stride : (i + 1) * nb * stride]``, and its segment ``b`` (``stride
+    >= wp`` samples from ``b * stride``) belongs to output row ``y + b``. The n padded rows of
+    each output row are copied into the segments of work rows 0 .. n-1, and every instruction
+    ``(code, d, s, shift, shrink)`` of ``prog`` is applied in one pass over its rows, up to
+    ``shrink`` samples before the end of the last segment, ``wp`` being the padded width: code
+    0 compare-exchange (``t[d] = min``, ``t[s] = max``), 1 only the minimum into ``t[d]``, 2
+    only the maximum into ``t[s]``, 3 copy ``t[d, x] = t[s, x + shift]``. What a pass computes
+    past ``wp - shrink`` in a segment, from the next segment, is never used (that is what
+    ``shrink`` says). Only ``min``/``max`` of two samples: exact for every dtype.
+
+    The caller (``mvt.morphology.rank``) gives ``t`` 64-byte aligned and ``stride`` a multiple
+    of 64 bytes: with rows of ``wp`` samples packed one after the other, most vector loads and
+    stores of a pass straddle two cache lines, and the 5x5 median of a 2048x2048 uint8 image
+    took 17.1 instead of 12.1 ms (one thread, AVX2). ``nb`` makes the passes of a narrow image
+    long enough to pay for their start (512 wide: 0.81 -> 0.71 ms, 97: 0.10 -> 0.05 ms). A 2-D
+    work array passed in (``t[i, x]``) took the C++ compiler over 6 minutes and 3 GB; this flat
+    one, seconds. Every offset is written ``max(..., 0)`` so that the loops vectorise.
     """
     w = a.shape[1]
     hout, wout = out.shape
@@ -127,41 +139,47 @@ def select_net(a, rowmap, left, right, prog, nrows, top, out):
     nl = left.shape[0]
     nr = right.shape[0]
     wp = nl + w + nr
-    t = np.empty((nrows, wp), a.dtype)
-    for y in range(hout):
-        for r in range(n):
-            src = max(rowmap[y + r], 0)
-            for j in range(nl):
-                t[r, j] = a[src, max(left[j], 0)]
-            for x in range(w):
-                t[r, nl + x] = a[src, x]
-            for j in range(nr):
-                t[r, nl + w + j] = a[src, max(right[j], 0)]
+    st = max(stride, 0)
+    nb = max(nb, 1)
+    sup = st * nb
+    for y0 in range(0, hout, nb):
+        rows = min(nb, hout - y0)
+        for b in range(rows):
+            for r in range(n):
+                src = max(rowmap[y0 + b + r], 0)
+                o = max(r * sup + b * st, 0)
+                for j in range(nl):
+                    t[o + j] = a[src, max(left[j], 0)]
+                for x in range(w):
+                    t[o + nl + x] = a[src, x]
+                for j in range(nr):
+                    t[o + nl + w + j] = a[src, max(right[j], 0)]
         for k in range(prog.shape[0]):
             code = prog[k, 0]
-            d = max(prog[k, 1], 0)
-            s = max(prog[k, 2], 0)
-            length = wp - prog[k, 4]
+            d = max(prog[k, 1] * sup, 0)
+            s = max(prog[k, 2] * sup, 0)
+            length = max((rows - 1) * st + wp - prog[k, 4], 0)
             if code == 0:
                 for x in range(length):
-                    u = t[d, x]
-                    v = t[s, x]
-                    t[d, x] = u if u < v else v
-                    t[s, x] = v if u < v else u
+                    u = t[d + x]
+                    v = t[s + x]
+                    t[d + x] = u if u < v else v
+                    t[s + x] = v if u < v else u
             elif code == 1:
                 for x in range(length):
-                    u = t[d, x]
-                    v = t[s, x]
-                    t[d, x] = u if u < v else v
+                    u = t[d + x]
+                    v = t[s + x]
+                    t[d + x] = u if u < v else v
             elif code == 2:
                 for x in range(length):
-                    u = t[d, x]
-                    v = t[s, x]
-                    t[s, x] = v if u < v else u
+                    u = t[d + x]
+                    v = t[s + x]
+                    t[s + x] = v if u < v else u
             else:
-                sh = max(prog[k, 3], 0)  # non-negative, so the copy vectorises
+                src = s + max(prog[k, 3], 0)
                 for x in range(length):
-                    t[d, x] = t[s, x + sh]
-        tp = max(top, 0)  # non-negative indices throughout, so that every loop vectorises
-        for x in range(wout):
-            out[y, x] = t[tp, x]
+                    t[d + x] = t[src + x]
+        for b in range(rows):
+            o = max(top * sup + b * st, 0)
+            for x in range(wout):
+                out[y0 + b, x] = t[o + x]

@@ -60,11 +60,13 @@ def rank_runs(a: np.ndarray, runs: np.ndarray, nbins: int, shift: int, order: in
 
 
 def select_net(a: np.ndarray, rowmap: np.ndarray, left: np.ndarray, right: np.ndarray,
-               prog: np.ndarray, nrows: int, top: int, out: np.ndarray) -> None:
+               prog: np.ndarray, t: np.ndarray, stride: int, nb: int, top: int,
+               out: np.ndarray) -> None:
     """``out[y, :]`` = row ``top`` of the work rows after running ``prog`` on the padded rows
     ``y .. y + n - 1``, for every output row at once, as ``_rank.select_net`` (instructions
     ``(code, d, s, shift, shrink)``: 0 compare-exchange, 1 minimum into d, 2 maximum into s,
-    3 copy)."""
+    3 copy). ``t`` only gives the number of work rows, ``t.size // (stride * nb)``: all
+    output rows are worked on here at once."""
     hout, wout = out.shape
     if hout == 0:
         return
@@ -73,7 +75,7 @@ def select_net(a: np.ndarray, rowmap: np.ndarray, left: np.ndarray, right: np.nd
     p = np.concatenate([rows[:, np.maximum(left, 0)], rows, rows[:, np.maximum(right, 0)]],
                        axis=1)
     wp = p.shape[1]
-    t = np.empty((int(nrows), hout, wp), a.dtype)
+    t = np.empty((t.size // (stride * nb), hout, wp), a.dtype)
     for r in range(n):
         t[r] = p[r:r + hout]
     for code, d, s, sh, shrink in prog.tolist():

@@ -20,6 +20,7 @@ IEEE Trans. ASSP 27(1), 1979, pp. 13-18.
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import numpy as np
@@ -34,9 +35,9 @@ __all__ = ["irank"]
 # than the sliding histogram, but networks grow as (n m) log^2(n m), the histogram only as n.
 _NETWORK_MAX = 5
 # select_net's time per output pixel and instruction of the program for one byte per sample, in
-# ns, for run_bands (measured here, 2048x2048 uint8, the 5x5 median's 98 instructions: ~16 ms of
-# thread time on one thread)
-_NET_NS_PER_INSTRUCTION = 0.04
+# ns, for run_bands (measured here, 2048x2048 uint8, the 5x5 median's 98 instructions: ~11 ms of
+# thread time on one thread, AVX2)
+_NET_NS_PER_INSTRUCTION = 0.028
 
 
 def uses_network(se: SE, edge: str) -> bool:
@@ -72,8 +73,10 @@ def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str |
         # by bands of output rows: a band's padded rows are rowmap[y0 : y1 + n - 1], and every
         # output value is computed as for the whole image (the result does not depend on the
         # thread count)
+        stride, nb = _work_layout(left.size + work.shape[1] + right.size, work.dtype)
         run_bands(lambda y0, y1: k.select_net(work, rowmap[y0:y1 + n - 1], left, right, prog,
-                                              nrows, top, out[y0:y1]),
+                                              _aligned(nrows * nb * stride, work.dtype),
+                                              stride, nb, top, out[y0:y1]),
                   hout, wout, _NET_NS_PER_INSTRUCTION * len(prog) * work.dtype.itemsize)
     else:
         out = _histogram_rank(k, work, se, order, edge, nbins, hout, wout)
@@ -84,6 +87,26 @@ def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str |
     if values is not None:
         return values[out]
     return out.astype(np.uint8).view(np.bool_) if dt.kind == "b" else out.astype(dt, copy=False)
+
+
+def _work_layout(wp: int, dtype: np.dtype) -> tuple[int, int]:
+    """select_net's work rows for padded rows of ``wp`` samples: ``(stride, nb)``, each output
+    row's segment starting on a 64-byte boundary, and ``nb`` output rows per pass so that a
+    pass covers about 2048 bytes (see ``mvt._kernels._rank.select_net``)."""
+    per_line = 64 // dtype.itemsize
+    stride = -(-wp // per_line) * per_line
+    return stride, max(1, 2048 // (stride * dtype.itemsize))
+
+
+def _aligned(size: int, dtype: np.dtype) -> np.ndarray:
+    """An uninitialised 1-D array of ``size`` elements starting on a 64-byte boundary (with
+    ``MVT_NO_ALIGN_MARGIN=1``, as ``mvt._util.new_image``, exactly ``size``: AddressSanitizer
+    would not see a kernel that wrote into the margin)."""
+    if os.environ.get("MVT_NO_ALIGN_MARGIN", "") not in ("", "0"):
+        return np.empty(size, dtype)
+    raw = np.empty(size + 64 // dtype.itemsize, dtype)
+    skip = (-raw.ctypes.data % 64) // dtype.itemsize
+    return raw[skip:skip + size]
 
 
 def _histogram_rank(k: Any, work: np.ndarray, se: SE, order: int, edge: str, nbins: int,
