@@ -16,10 +16,40 @@ METHODS = ("lsq", "svd", "pinv", "eig")
 
 def normaliser(p: np.ndarray) -> np.ndarray:
     """Hartley's conditioning of 2-D points: centroid to the origin, mean distance sqrt(2)."""
-    c = p.mean(axis=0)
-    dist = np.sqrt(((p - c) ** 2).sum(axis=1)).mean()
-    s = np.sqrt(2.0) / dist if dist > 0 else 1.0
-    return np.array([[s, 0.0, -s * c[0]], [0.0, s, -s * c[1]], [0.0, 0.0, 1.0]])
+    return similarity(*conditioning(p))
+
+
+def conditioning(p: np.ndarray) -> tuple[float, float, float]:
+    """``(s, tx, ty)`` of Hartley's conditioning ``p·s + (tx, ty)`` of (N, 2) points.
+
+    The sums are NumPy's of ``p.mean(axis=0)`` and of ``mean()`` of the distances, in the same
+    order (one add.reduce each, without the temporaries of the (N, 2) expressions)."""
+    n = p.shape[0]
+    c = np.add.reduce(p, axis=0) / n
+    dx = p[:, 0] - c[0]
+    dy = p[:, 1] - c[1]
+    dx *= dx
+    dy *= dy
+    dx += dy
+    np.sqrt(dx, out=dx)
+    dist = np.add.reduce(dx) / n
+    s = float(np.sqrt(2.0) / dist) if dist > 0 else 1.0
+    return s, -s * float(c[0]), -s * float(c[1])
+
+
+def similarity(s: float, tx: float, ty: float) -> np.ndarray:
+    """The 3x3 matrix of ``p·s + (tx, ty)``."""
+    return np.array([[s, 0.0, tx], [0.0, s, ty], [0.0, 0.0, 1.0]])
+
+
+def conditioned(p: np.ndarray, s: float, tx: float, ty: float) -> tuple[np.ndarray, np.ndarray]:
+    """The columns x, y of ``apply(similarity(s, tx, ty), p)``, with its bits: ``p @ (s·I)``
+    sums ``x·s`` and ``y·0``, which is ``x·s`` exactly."""
+    x = p[:, 0] * s
+    x += tx
+    y = p[:, 1] * s
+    y += ty
+    return x, y
 
 
 def apply(T: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -38,11 +68,29 @@ def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[np.ndarray, 
         raise ValueError(f"{func}: needs at least {min_rows} corresponding points, "
                          f"got {pa.shape[0]}")
     for name, p in (("Pa", pa), ("Pb", pb)):
-        q = p - p.mean(axis=0)
-        s = np.linalg.svd(q, compute_uv=False)
-        if s[0] == 0 or s[1] <= 1e-9 * s[0]:
-            raise ValueError(f"{func}: the points of {name!r} are all collinear (or identical)")
+        if not _spread(p):
+            q = p - p.mean(axis=0)
+            s = np.linalg.svd(q, compute_uv=False)
+            if s[0] == 0 or s[1] <= 1e-9 * s[0]:
+                raise ValueError(f"{func}: the points of {name!r} are all collinear (or "
+                                 "identical)")
     return pa, pb
+
+
+def _spread(p: np.ndarray) -> bool:
+    """True when the (N, 2) points are certainly not collinear by check_pair's test (singular
+    values of the centred points ``s1 > 1e-9·s0``), from the 2x2 scatter matrix ``G = qᵀq``:
+    ``det G = s0²·s1²`` and ``trace G = s0² + s1²``, so ``det G > t·trace²`` means
+    ``s1/s0 > sqrt(t)`` (t >= 1e-10) up to the rounding of G's sums, which is below
+    ``4·N·eps·trace²``, and t exceeds that by 1e-10 (against the 1e-18 the test needs).
+    False (and NaN from overflow) leaves the decision to the SVD, as before."""
+    n = p.shape[0]
+    c = np.add.reduce(p, axis=0) / n
+    x = p[:, 0] - c[0]
+    y = p[:, 1] - c[1]
+    a, b, d = float(x @ x), float(x @ y), float(y @ y)
+    t = 1e-10 + 8.0 * n * np.finfo(np.float64).eps
+    return bool(a * d - b * b > t * (a + d) ** 2)
 
 
 # Rows per Householder QR. OpenBLAS runs the matrix-vector products of a QR of 9 columns on
@@ -130,6 +178,193 @@ def ransac_args(func: str, iter: Any, thresh: Any, how2: Any) -> tuple[int, floa
     return n, th, h2
 
 
+def normaliser_batch(p: np.ndarray) -> np.ndarray:
+    """:func:`normaliser` of each of a stack of point sets (B, k, 2): (B, 3, 3), the same
+    operations in the same order (so the same bits)."""
+    c = p.mean(axis=1)
+    dist = np.sqrt(((p - c[:, None, :]) ** 2).sum(axis=2)).mean(axis=1)
+    s = np.ones_like(dist)
+    pos = dist > 0
+    s[pos] = np.sqrt(2.0) / dist[pos]
+    T = np.zeros((p.shape[0], 3, 3))
+    T[:, 0, 0] = T[:, 1, 1] = s
+    T[:, :2, 2] = -s[:, None] * c
+    T[:, 2, 2] = 1.0
+    return T
+
+
+def apply_batch(T: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """:func:`apply` of each similarity of (B, 3, 3) to its point set of (B, k, 2). T's 2x2 part
+    is ``s·I``, so ``p @ T[:2, :2].T`` is ``p·s`` exactly, whatever order the product sums in."""
+    return p * T[:, 0, 0, None, None] + T[:, None, :2, 2]
+
+
+# The column indices of A other than k, for each k: the unknowns of 'lsq', 'svd' and 'pinv'.
+_OTHER = np.array([[j for j in range(9) if j != k] for k in range(9)])
+
+
+def solve_batch(A: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`solve` of each of a stack of design matrices (B, m, 9), m <= 9 (minimal samples):
+    the solutions (B, 9) and a (B,) mask, False where :func:`solve` would raise.
+
+    NumPy's linear-algebra functions on a stack call the LAPACK routine of the single-matrix call
+    once per matrix (the same ``?geqrf``, ``?gesdd``, ``?gelsd``, ``?gesv``), so each solution
+    has the bits of :func:`solve` on its matrix (tested). Raises ``LinAlgError`` when LAPACK
+    fails on any matrix of the stack (the caller then solves them one by one)."""
+    B, m = A.shape[:2]
+    R = np.zeros((B, 9, 9))
+    R[:, :m] = np.linalg.qr(A, mode="r")  # triangular(A): the same ?geqrf, rows m.. zero
+    _, s, Vt = np.linalg.svd(R)
+    ok = ~(s[:, 7] <= 1e-12 * s[:, 0])
+    h = Vt[:, -1]
+    if how == "eig":
+        return h, ok
+    k = np.argmax(np.abs(h), axis=1)
+    cols = _OTHER[k]
+    # A[:, cols] of solve() is Fortran-ordered, and the matrix products of 'pinv' sum in
+    # another order for another layout: each M here has the same strides
+    M = np.swapaxes(np.take_along_axis(np.swapaxes(R, 1, 2), cols[:, :, None], axis=1), 1, 2)
+    b = -np.take_along_axis(R, k[:, None, None], axis=2)  # (B, 9, 1)
+    if how == "lsq":
+        x = _lstsq_batch(M, b)
+    elif how == "svd":
+        x = np.linalg.pinv(M) @ b
+    else:
+        Mt = np.swapaxes(M, 1, 2)
+        x = np.linalg.solve(Mt @ M, Mt @ b)
+    out = np.empty((B, 9))
+    np.put_along_axis(out, cols, x[:, :, 0], axis=1)
+    out[np.arange(B), k] = 1.0
+    return out, ok
+
+
+def _lstsq_batch(M: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``numpy.linalg.lstsq(M[i], b[i, :, 0], rcond=None)[0]`` for each i, as (B, n, 1).
+    ``lstsq`` takes one matrix; the gufunc behind it (``?gelsd``) takes a stack."""
+    try:
+        from numpy.linalg import _umath_linalg
+        gufunc = _umath_linalg.lstsq
+    except (ImportError, AttributeError):  # another NumPy: one call per matrix
+        return np.stack([np.linalg.lstsq(Mi, bi[:, 0], rcond=None)[0][:, None]
+                         for Mi, bi in zip(M, b, strict=True)])
+
+    def fail(*_: Any) -> None:
+        raise np.linalg.LinAlgError("SVD did not converge in Linear Least Squares")
+
+    rcond = np.finfo(np.float64).eps * max(M.shape[1:])
+    with np.errstate(call=fail, invalid="call", over="ignore", divide="ignore",
+                     under="ignore"):
+        return gufunc(M, b, rcond, signature="ddd->ddid")[0]
+
+
+def scale_unit33_batch(M: np.ndarray) -> np.ndarray:
+    """:func:`scale_unit33` of each of a stack (B, 3, 3)."""
+    big = np.abs(M).max(axis=(1, 2))
+    out = M / M[:, 2:3, 2:3]
+    for i in np.flatnonzero(~(np.abs(M[:, 2, 2]) > 1e-10 * big)):
+        out[i] = scale_unit33(M[i])
+    return out
+
+
+def draw_samples(gen: np.random.Generator, n: int, k: int, m: int) -> np.ndarray:
+    """(m, k) int64: the rows ``gen.choice(n, size=k, replace=False)`` of m calls in turn,
+    leaving ``gen`` where those calls leave it.
+
+    For NumPy's default bit generator (PCG64) the calls are replayed in NumPy from the 32-bit
+    words they would draw (Generator.choice without replacement, n <= 10000 or k small: Floyd's
+    algorithm with Lemire's bounded integers, then a Fisher-Yates shuffle, 2k - 1 words a
+    sample). A draw Lemire's method would reject (probability below n·2⁻³² a word) or any other
+    generator makes it call ``choice`` itself; so does a NumPy whose ``choice`` the replay does
+    not match (checked once per process)."""
+    bg = gen.bit_generator
+    if n > k and (n <= 10000 or k <= n // 50) and type(bg) is np.random.PCG64 and \
+            _replay_matches():
+        out = _replay_choice(bg, n, k, m)
+        if out is not None:
+            return out
+    out = np.empty((m, k), dtype=np.int64)
+    for j in range(m):
+        out[j] = gen.choice(n, size=k, replace=False)
+    return out
+
+
+def _replay_choice(bg: Any, n: int, k: int, m: int) -> np.ndarray | None:
+    """The replay of :func:`draw_samples`, or None (``bg`` untouched) when a word is rejected."""
+    state = bg.state
+    pending = int(state["has_uint32"])
+    need = (2 * k - 1) * m
+    raw = bg.random_raw((need - pending + 1) // 2)
+    words = np.empty(pending + 2 * len(raw), dtype=np.uint64)
+    words[0] = state["uinteger"]  # overwritten when nothing is pending
+    np.bitwise_and(raw, 0xFFFFFFFF, out=words[pending::2])
+    np.right_shift(raw, 32, out=words[pending + 1::2])
+    W = words[:need].reshape(m, 2 * k - 1)
+    idx = np.empty((m, k), dtype=np.int64)
+    rejected = np.zeros(m, dtype=bool)
+    rows = np.arange(m)
+    for t in range(2 * k - 1):
+        # Floyd's j = n - k + t (range 0..j), then the shuffle's i = k - 1 .. 1 (range 0..i)
+        top = n - k + t if t < k else 2 * k - 1 - t
+        prod = W[:, t] * np.uint64(top + 1)
+        val = (prod >> np.uint64(32)).astype(np.int64)
+        rejected |= (prod & np.uint64(0xFFFFFFFF)) < np.uint64((0xFFFFFFFF - top) % (top + 1))
+        if t < k:
+            if t:
+                val = np.where((idx[:, :t] == val[:, None]).any(axis=1), top, val)
+            idx[:, t] = val
+        else:
+            here = idx[:, top].copy()
+            idx[:, top] = idx[rows, val]
+            idx[rows, val] = here
+    if rejected.any():
+        bg.state = state
+        return None
+    # a high half drawn and not used is kept for the next draw; the last one kept stays in the
+    # state when used (as NumPy leaves it)
+    state = bg.state
+    state["has_uint32"] = len(words) - need
+    state["uinteger"] = int(words[-1])
+    bg.state = state
+    return idx
+
+
+_REPLAY_OK: list[bool] = []
+
+
+def _replay_matches() -> bool:
+    """Whether the replay gives the samples and final state of ``Generator.choice`` here."""
+    if not _REPLAY_OK:
+        ok = True
+        for seed, n, k, m in ((1, 500, 4, 40), (2, 37, 8, 25), (3, 9, 8, 10)):
+            a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+            a.integers(0, 10)  # a pending half word
+            b.integers(0, 10)
+            want = np.array([a.choice(n, size=k, replace=False) for _ in range(m)])
+            got = _replay_choice(b.bit_generator, n, k, m)
+            ok = ok and got is not None and np.array_equal(got, want) and \
+                a.bit_generator.state == b.bit_generator.state
+        _REPLAY_OK.append(ok)
+    return _REPLAY_OK[0]
+
+
+def fit_each(fit_batch: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+             fit: Callable[[np.ndarray], np.ndarray | None],
+             idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``fit_batch(idx)``, or, when LAPACK fails on a matrix of the block (which makes the
+    stacked call raise for all of them), ``fit`` of each sample of the block in turn."""
+    try:
+        with np.errstate(all="ignore"):  # the models of degenerate samples are dropped
+            return fit_batch(idx)
+    except (ValueError, np.linalg.LinAlgError):
+        models = np.zeros((len(idx), 3, 3))
+        valid = np.zeros(len(idx), dtype=bool)
+        for j, ix in enumerate(idx):
+            model = fit(ix)
+            if model is not None:
+                models[j], valid[j] = model, True
+        return models, valid
+
+
 def ransac(
     func: str,
     n: int,
@@ -139,6 +374,8 @@ def ransac(
     iterations: int,
     thresh: float,
     rng: Any,
+    fit_batch: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    inliers_batch: Callable[[np.ndarray], np.ndarray],
 ) -> tuple[np.ndarray, np.ndarray]:
     """Generic RANSAC. ``fit(idx)`` returns a model (or None for a degenerate sample);
     ``errors(model)`` returns an (N, 2) array of the two per-correspondence distances (both must
@@ -146,32 +383,76 @@ def ransac(
 
     The number of iterations adapts: it stops when, with 99.9 % confidence, a sample free of
     outliers has been drawn, and never exceeds ``iterations``.
+
+    The samples are drawn one by one, ``gen.choice(n, sample_size, replace=False)``, and fitted
+    and scored in blocks: ``fit_batch(idx)`` of a (B, sample_size) block returns the B models
+    (B, 3, 3), each the bits of ``fit``'s, with a (B,) mask of the samples ``fit`` accepts, and
+    ``inliers_batch(models)`` their (B, N) masks ``np.all(errors(model) <= thresh, axis=1)``.
+    The hypotheses of a block are then taken in order, with the stopping rule after each, so
+    the samples tried, the model kept and the iteration RANSAC stops at are those of one sample
+    at a time. A block is never longer than the iterations still allowed, and a generator passed
+    in is left where one sample at a time leaves it.
     """
     try:
         gen = np.random.default_rng(rng)
     except (TypeError, ValueError) as exc:
         raise TypeError(f"{func}: argument 'rng' must be None, an int seed or a numpy "
                         f"Generator, got {describe(rng)}") from exc
-    best_count, best_err, best = -1, np.inf, None
+    # a generator (or bit generator) of the caller's is shared: it must end where it would
+    shared = rng is not None and not isinstance(rng, (int, np.integer))
+
+    def total_error(model: np.ndarray, ok: np.ndarray) -> float:
+        return float(errors(model)[ok].sum())
+
+    # hypotheses per block: the (block, N) distances of a block stay within 2 MB
+    max_block = int(min(_RANSAC_BLOCK, max(1, 2 ** 18 // max(n, 1))))
+    block = min(8, max_block)
+    best_count, best = -1, None
+    best_err: float | None = np.inf
+    best_model: np.ndarray | None = None  # its total error, best_err, is computed on a tie
     needed, i = iterations, 0
     while i < min(iterations, needed):
-        i += 1
-        idx = gen.choice(n, size=sample_size, replace=False)
-        model = fit(idx)
-        if model is None:
-            continue
-        e = errors(model)
-        ok = np.all(e <= thresh, axis=1)
-        count = int(ok.sum())
-        err = float(e[ok].sum())
-        if count > best_count or (count == best_count and err < best_err):
-            best_count, best_err, best = count, err, ok
-            w = count / n
-            if w >= 1:
-                needed = i
-            elif w > 0:
-                denom = np.log1p(-w ** sample_size)
-                needed = int(np.ceil(np.log(1e-3) / denom)) if denom < 0 else iterations
+        # blocks grow from 8: until a first consensus bounds `needed`, a block may run past
+        # where RANSAC stops, and the hypotheses beyond it are fitted for nothing
+        m = min(block, min(iterations, needed) - i)
+        block = min(2 * block, max_block)
+        state = gen.bit_generator.state if shared else None
+        idx = draw_samples(gen, n, sample_size, m)
+        models, valid = fit_batch(idx)
+        rows = np.flatnonzero(valid)
+        masks = inliers_batch(models[rows]) if len(rows) else np.zeros((0, n), dtype=bool)
+        counts = masks.sum(axis=1).tolist()
+        used, r = m, 0
+        for j in range(m):
+            i += 1
+            if valid[j]:
+                count = counts[r]
+                better = count > best_count
+                if not better and count == best_count:
+                    if best_model is not None and best_err is None:
+                        best_err = total_error(best_model, best)
+                    err = total_error(models[j], masks[r])
+                    better = err < best_err
+                    if better:
+                        best_err = err
+                elif better:
+                    best_err = None
+                if better:
+                    best_count, best, best_model = count, masks[r], models[j]
+                    w = count / n
+                    if w >= 1:
+                        needed = i
+                    elif w > 0:
+                        denom = np.log1p(-w ** sample_size)
+                        needed = int(np.ceil(np.log(1e-3) / denom)) if denom < 0 \
+                            else iterations
+                r += 1
+            if i >= min(iterations, needed):
+                used = j + 1
+                break
+        if shared and used < m:  # draw again only the samples tried
+            gen.bit_generator.state = state
+            draw_samples(gen, n, sample_size, used)
     # a sample always agrees with itself: a consensus needs at least one more point
     if best is None or best_count < min(sample_size + 1, n):
         raise ValueError(f"{func}: RANSAC found no consensus larger than a {sample_size}-point "
@@ -190,3 +471,7 @@ def ransac(
     if model is None:
         raise ValueError(f"{func}: RANSAC's consensus set is degenerate")
     return model, np.all(errors(model) <= thresh, axis=1)
+
+
+# Largest number of RANSAC hypotheses fitted and scored at once.
+_RANSAC_BLOCK = 64

@@ -12,25 +12,41 @@ import numpy as np
 from .._util import check_points, describe, log
 from ..cameras.transforms import rotation_from_vector
 from ._estimate import (
-    apply,
+    apply_batch,
     check_how,
     check_pair,
+    conditioned,
+    conditioning,
+    fit_each,
     normaliser,
+    normaliser_batch,
     ransac,
     ransac_args,
     scale_unit33,
+    scale_unit33_batch,
+    similarity,
     solve,
+    solve_batch,
 )
 from .homography import RansacResult, check_matrix33
 
 __all__ = ["epidist", "epiline", "fmatrix", "frefine"]
 
 
-def _design(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
-    """One row per correspondence of A f = 0, f = F row-major, for pbᵀ F pa = 0."""
-    xa, ya, xb, yb = pa[:, 0], pa[:, 1], pb[:, 0], pb[:, 1]
-    one = np.ones_like(xa)
-    return np.column_stack([xa * xb, ya * xb, xb, xa * yb, ya * yb, yb, xa, ya, one])
+def _design(xa: np.ndarray, ya: np.ndarray, xb: np.ndarray, yb: np.ndarray) -> np.ndarray:
+    """One row per correspondence of A f = 0, f = F row-major, for pbᵀ F pa = 0: (N, 9),
+    Fortran-ordered, the layout LAPACK's QR works on (no copy)."""
+    A = np.empty((9, len(xa)))
+    np.multiply(xa, xb, out=A[0])
+    np.multiply(ya, xb, out=A[1])
+    A[2] = xb
+    np.multiply(xa, yb, out=A[3])
+    np.multiply(ya, yb, out=A[4])
+    A[5] = yb
+    A[6] = xa
+    A[7] = ya
+    A[8] = 1.0
+    return A.T
 
 
 def _rank2(F: np.ndarray) -> np.ndarray:
@@ -39,10 +55,30 @@ def _rank2(F: np.ndarray) -> np.ndarray:
 
 
 def _fit(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray:
-    Ta, Tb = normaliser(pa), normaliser(pb)
-    f = solve(_design(apply(Ta, pa), apply(Tb, pb)), how, "fmatrix", "fundamental matrix")
-    F = Tb.T @ _rank2(f.reshape(3, 3)) @ Ta
+    ca, cb = conditioning(pa), conditioning(pb)
+    f = solve(_design(*conditioned(pa, *ca), *conditioned(pb, *cb)), how, "fmatrix",
+              "fundamental matrix")
+    F = similarity(*cb).T @ _rank2(f.reshape(3, 3)) @ similarity(*ca)
     return scale_unit33(F)
+
+
+def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
+    """:func:`_design` of each of a stack of samples (B, k, 2): (B, k, 9)."""
+    xa, ya, xb, yb = pa[..., 0], pa[..., 1], pb[..., 0], pb[..., 1]
+    return np.stack([xa * xb, ya * xb, xb, xa * yb, ya * yb, yb, xa, ya,
+                     np.ones_like(xa)], axis=2)
+
+
+def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_fit` of each of a stack of minimal samples (B, 8, 2), with the bits of
+    :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
+    Ta, Tb = normaliser_batch(pa), normaliser_batch(pb)
+    f, ok = solve_batch(_design_batch(apply_batch(Ta, pa), apply_batch(Tb, pb)), how)
+    U, s, Vt = np.linalg.svd(f.reshape(-1, 3, 3))
+    D = np.zeros((len(f), 3, 3))
+    D[:, 0, 0], D[:, 1, 1] = s[:, 0], s[:, 1]
+    F = np.swapaxes(Tb, 1, 2) @ (U @ D @ Vt) @ Ta  # Tb.T: the same strides as in _fit
+    return scale_unit33_batch(F), ok
 
 
 def _line_distances(F: np.ndarray, pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
@@ -146,8 +182,27 @@ def fmatrix(
         except (ValueError, np.linalg.LinAlgError):
             return None
 
-    F, inliers = ransac("fmatrix", len(pa), 8, fit, lambda F: _line_distances(F, pa, pb),
-                        n_iter, th, rng)
+    def errors(F: np.ndarray) -> np.ndarray:
+        return _line_distances(F, pa, pb)
+
+    ha = np.column_stack([pa, np.ones(len(pa))])
+    hb = np.column_stack([pb, np.ones(len(pb))])
+
+    def fit_batch(idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return fit_each(lambda i: _fit_batch(pa[i], pb[i], how2), fit, idx)
+
+    def inliers_batch(Fs: np.ndarray) -> np.ndarray:
+        # _line_distances of each F, the same products (ha @ F.T, hb @ F) and sums
+        la = ha @ np.swapaxes(Fs, 1, 2)
+        lb = hb @ Fs
+        num = np.abs(np.sum(hb * la, axis=2))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ok = num / np.hypot(la[..., 0], la[..., 1]) <= th
+            ok &= num / np.hypot(lb[..., 0], lb[..., 1]) <= th
+        return ok
+
+    F, inliers = ransac("fmatrix", len(pa), 8, fit, errors, n_iter, th, rng, fit_batch,
+                        inliers_batch)
     log.info("fmatrix: RANSAC kept %d of %d correspondences", int(inliers.sum()), len(pa))
     return RansacResult(F, inliers)
 

@@ -10,14 +10,20 @@ import numpy as np
 from .._records import RecordArray
 from .._util import check_array, check_points, describe
 from ._estimate import (
-    apply,
+    apply_batch,
     check_how,
     check_pair,
-    normaliser,
+    conditioned,
+    conditioning,
+    fit_each,
+    normaliser_batch,
     ransac,
     ransac_args,
     scale_unit33,
+    scale_unit33_batch,
+    similarity,
     solve,
+    solve_batch,
 )
 
 __all__ = ["RansacResult", "homography", "homtrans", "invhomog", "check_matrix33"]
@@ -39,23 +45,82 @@ def check_matrix33(M: Any, func: str, name: str) -> np.ndarray:
     return arr
 
 
-def _design(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
-    """Two rows per correspondence of the homogeneous system A h = 0 (h = H row-major)."""
-    n = len(pa)
-    A = np.zeros((2 * n, 9))
-    xe, ye, xd, yd = pa[:, 0], pa[:, 1], pb[:, 0], pb[:, 1]
-    A[0::2, 0], A[0::2, 1], A[0::2, 2] = xe, ye, 1.0
-    A[0::2, 6], A[0::2, 7], A[0::2, 8] = -xe * xd, -ye * xd, -xd
-    A[1::2, 3], A[1::2, 4], A[1::2, 5] = xe, ye, 1.0
-    A[1::2, 6], A[1::2, 7], A[1::2, 8] = -xe * yd, -ye * yd, -yd
+def _design(xe: np.ndarray, ye: np.ndarray, xd: np.ndarray, yd: np.ndarray) -> np.ndarray:
+    """Two rows per correspondence of the homogeneous system A h = 0 (h = H row-major): (2N, 9),
+    Fortran-ordered, the layout LAPACK's QR works on."""
+    A = np.zeros((9, 2 * len(xe)))
+    A[0, 0::2], A[1, 0::2], A[2, 0::2] = xe, ye, 1.0
+    nxe, nye = -xe, -ye
+    np.multiply(nxe, xd, out=A[6, 0::2])
+    np.multiply(nye, xd, out=A[7, 0::2])
+    np.negative(xd, out=A[8, 0::2])
+    A[3, 1::2], A[4, 1::2], A[5, 1::2] = xe, ye, 1.0
+    np.multiply(nxe, yd, out=A[6, 1::2])
+    np.multiply(nye, yd, out=A[7, 1::2])
+    np.negative(yd, out=A[8, 1::2])
+    return A.T
+
+
+def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
+    """:func:`_design` of each of a stack of samples (B, k, 2): (B, 2k, 9)."""
+    A = np.zeros((pa.shape[0], 2 * pa.shape[1], 9))
+    xe, ye, xd, yd = pa[..., 0], pa[..., 1], pb[..., 0], pb[..., 1]
+    A[:, 0::2, 0], A[:, 0::2, 1], A[:, 0::2, 2] = xe, ye, 1.0
+    A[:, 0::2, 6], A[:, 0::2, 7], A[:, 0::2, 8] = -xe * xd, -ye * xd, -xd
+    A[:, 1::2, 3], A[:, 1::2, 4], A[:, 1::2, 5] = xe, ye, 1.0
+    A[:, 1::2, 6], A[:, 1::2, 7], A[:, 1::2, 8] = -xe * yd, -ye * yd, -yd
     return A
 
 
 def _fit(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray:
-    Ta, Tb = normaliser(pa), normaliser(pb)
-    h = solve(_design(apply(Ta, pa), apply(Tb, pb)), how, "homography", "homography")
-    H = np.linalg.inv(Tb) @ h.reshape(3, 3) @ Ta
+    ca, cb = conditioning(pa), conditioning(pb)
+    h = solve(_design(*conditioned(pa, *ca), *conditioned(pb, *cb)), how, "homography",
+              "homography")
+    H = np.linalg.inv(similarity(*cb)) @ h.reshape(3, 3) @ similarity(*ca)
     return scale_unit33(H)
+
+
+def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_fit` of each of a stack of minimal samples (B, 4, 2), with the bits of
+    :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
+    Ta, Tb = normaliser_batch(pa), normaliser_batch(pb)
+    h, ok = solve_batch(_design_batch(apply_batch(Ta, pa), apply_batch(Tb, pb)), how)
+    H = np.linalg.inv(Tb) @ h.reshape(-1, 3, 3) @ Ta
+    return scale_unit33_batch(H), ok
+
+
+def _within(p: np.ndarray, H: np.ndarray, q: np.ndarray, thresh: float) -> np.ndarray:
+    """(B, N) mask ``|homtrans(H[i], p) - q| <= thresh`` for a stack of homographies (B, 3, 3),
+    as the homtrans kernel and ``numpy.hypot`` decide it (NaN: outside).
+
+    The transfer has the bits of the kernel (each sum left to right, then the division). The
+    distance ``hypot(u, v)`` (within an ulp of sqrt(u² + v²)) is computed only where
+    ``u² + v²`` is within 1e-9 of ``thresh²``; elsewhere the squared distance, within a few
+    ulps of the true one, decides the same way."""
+    x, y = p[:, 0], p[:, 1]
+    h = H[:, :, :, None]
+    s = h[:, 2, 0] * x
+    s += h[:, 2, 1] * y
+    s += h[:, 2, 2]
+    u = h[:, 0, 0] * x
+    u += h[:, 0, 1] * y
+    u += h[:, 0, 2]
+    u /= s
+    u -= q[:, 0]
+    v = h[:, 1, 0] * x
+    v += h[:, 1, 1] * y
+    v += h[:, 1, 2]
+    v /= s
+    v -= q[:, 1]
+    if not 1e-100 < thresh < 1e100:  # the squares would underflow or overflow
+        return np.hypot(u, v) <= thresh
+    d2 = np.multiply(u, u, out=s)
+    d2 += v * v
+    ok = d2 <= (thresh * (1 - 1e-9)) ** 2
+    near = ~(ok | (d2 > (thresh * (1 + 1e-9)) ** 2))  # and NaN
+    if near.any():
+        ok[near] = np.hypot(u[near], v[near]) <= thresh
+    return ok
 
 
 def homography(
@@ -170,7 +235,21 @@ def homography(
         e[np.isnan(e)] = np.inf
         return e
 
-    H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng)
+    def fit_batch(idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return fit_each(lambda i: _fit_batch(pa[i], pb[i], how2), fit, idx)
+
+    def inliers_batch(Hs: np.ndarray) -> np.ndarray:
+        try:
+            His = np.linalg.inv(Hs)
+        except np.linalg.LinAlgError:  # one of them singular: each alone
+            return np.array([np.all(errors(H) <= th, axis=1) for H in Hs])
+        with np.errstate(all="ignore"):
+            ok = _within(pa, Hs, pb, th)
+            ok &= _within(pb, His, pa, th)
+        return ok
+
+    H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng, fit_batch,
+                        inliers_batch)
     return RansacResult(H, inliers)
 
 
