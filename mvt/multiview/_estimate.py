@@ -25,16 +25,17 @@ def conditioning(p: np.ndarray) -> tuple[float, float, float]:
     The sums are NumPy's of ``p.mean(axis=0)`` and of ``mean()`` of the distances, in the same
     order (one add.reduce each, without the temporaries of the (N, 2) expressions)."""
     n = p.shape[0]
-    c = np.add.reduce(p, axis=0) / n
-    dx = p[:, 0] - c[0]
-    dy = p[:, 1] - c[1]
+    # mean(axis=0)'s own reduction: its order of summation depends on the memory layout of p
+    cx, cy = np.add.reduce(p, axis=0) / n
+    dx = p[:, 0] - cx
+    dy = p[:, 1] - cy
     dx *= dx
     dy *= dy
     dx += dy
     np.sqrt(dx, out=dx)
     dist = np.add.reduce(dx) / n
     s = float(np.sqrt(2.0) / dist) if dist > 0 else 1.0
-    return s, -s * float(c[0]), -s * float(c[1])
+    return s, -s * float(cx), -s * float(cy)
 
 
 def similarity(s: float, tx: float, ty: float) -> np.ndarray:
@@ -181,8 +182,13 @@ def ransac_args(func: str, iter: Any, thresh: Any, how2: Any) -> tuple[int, floa
 def normaliser_batch(p: np.ndarray) -> np.ndarray:
     """:func:`normaliser` of each of a stack of point sets (B, k, 2): (B, 3, 3), the same
     operations in the same order (so the same bits)."""
-    c = p.mean(axis=1)
-    dist = np.sqrt(((p - c[:, None, :]) ** 2).sum(axis=2)).mean(axis=1)
+    k = p.shape[1]
+    c = np.add.reduce(p, axis=1) / k  # mean(axis=1) without its Python layer
+    d = p - c[:, None, :]
+    d *= d
+    r = np.add.reduce(d, axis=2)
+    np.sqrt(r, out=r)
+    dist = np.add.reduce(r, axis=1) / k
     s = np.ones_like(dist)
     pos = dist > 0
     s[pos] = np.sqrt(2.0) / dist[pos]
@@ -221,10 +227,11 @@ def solve_batch(A: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
         return h, ok
     k = np.argmax(np.abs(h), axis=1)
     cols = _OTHER[k]
+    rows = np.arange(B)
     # A[:, cols] of solve() is Fortran-ordered, and the matrix products of 'pinv' sum in
     # another order for another layout: each M here has the same strides
-    M = np.swapaxes(np.take_along_axis(np.swapaxes(R, 1, 2), cols[:, :, None], axis=1), 1, 2)
-    b = -np.take_along_axis(R, k[:, None, None], axis=2)  # (B, 9, 1)
+    M = np.swapaxes(np.swapaxes(R, 1, 2)[rows[:, None], cols], 1, 2)
+    b = -R[rows, :, k][:, :, None]  # (B, 9, 1)
     if how == "lsq":
         x = _lstsq_batch(M, b)
     elif how == "svd":
@@ -233,8 +240,8 @@ def solve_batch(A: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
         Mt = np.swapaxes(M, 1, 2)
         x = np.linalg.solve(Mt @ M, Mt @ b)
     out = np.empty((B, 9))
-    np.put_along_axis(out, cols, x[:, :, 0], axis=1)
-    out[np.arange(B), k] = 1.0
+    out[rows[:, None], cols] = x[:, :, 0]
+    out[rows, k] = 1.0
     return out, ok
 
 
@@ -299,23 +306,23 @@ def _replay_choice(bg: Any, n: int, k: int, m: int) -> np.ndarray | None:
     np.bitwise_and(raw, 0xFFFFFFFF, out=words[pending::2])
     np.right_shift(raw, 32, out=words[pending + 1::2])
     W = words[:need].reshape(m, 2 * k - 1)
-    idx = np.empty((m, k), dtype=np.int64)
-    rejected = np.zeros(m, dtype=bool)
+    # Floyd's j = n - k .. n - 1 (a draw in 0..j each), then the shuffle's i = k - 1 .. 1
+    top = np.array([n - k + t for t in range(k)] + list(range(k - 1, 0, -1)), dtype=np.uint64)
+    prod = W * (top + np.uint64(1))
+    # Lemire's method rejects a word whose low half is below (2^32 - top - 1) mod (top + 1)
+    rejected = ((prod & np.uint64(0xFFFFFFFF)) <
+                (np.uint64(0xFFFFFFFF) - top) % (top + np.uint64(1))).any(axis=1)
+    val = (prod >> np.uint64(32)).astype(np.int64)
+    idx = val[:, :k]
+    for t in range(1, k):  # a value drawn before is replaced by j
+        dup = (idx[:, :t] == idx[:, t:t + 1]).any(axis=1)
+        idx[dup, t] = n - k + t
     rows = np.arange(m)
-    for t in range(2 * k - 1):
-        # Floyd's j = n - k + t (range 0..j), then the shuffle's i = k - 1 .. 1 (range 0..i)
-        top = n - k + t if t < k else 2 * k - 1 - t
-        prod = W[:, t] * np.uint64(top + 1)
-        val = (prod >> np.uint64(32)).astype(np.int64)
-        rejected |= (prod & np.uint64(0xFFFFFFFF)) < np.uint64((0xFFFFFFFF - top) % (top + 1))
-        if t < k:
-            if t:
-                val = np.where((idx[:, :t] == val[:, None]).any(axis=1), top, val)
-            idx[:, t] = val
-        else:
-            here = idx[:, top].copy()
-            idx[:, top] = idx[rows, val]
-            idx[rows, val] = here
+    for t in range(k, 2 * k - 1):
+        i, j = 2 * k - 1 - t, val[:, t]
+        here = idx[:, i].copy()
+        idx[:, i] = idx[rows, j]
+        idx[rows, j] = here
     if rejected.any():
         bg.state = state
         return None
