@@ -282,3 +282,30 @@ def test_collinearity_test_unchanged_near_its_threshold():
                 assert ("collinear" in str(exc)) == collinear
                 if collinear:
                     raise
+
+
+def test_sample_replay_in_use():
+    # the replay matches this NumPy's Generator.choice (else RANSAC draws with choice itself,
+    # correct but slower): a NumPy that changes choice's algorithm shows here
+    assert _estimate._replay_matches()
+    gen = np.random.default_rng(0)
+    assert _estimate._replay_choice(gen.bit_generator, 500, 4, 3) is not None
+
+
+def test_homography_ransac_ties_in_the_count():
+    # two planes of 20 points each: hypotheses of either reach the same count, and the smaller
+    # sum of distances decides which consensus set is kept
+    rng = np.random.default_rng(6)
+    P = rng.uniform(0, 400, (40, 2))
+    H1 = np.array([[1.0, 0.05, 10], [0.02, 0.95, -5], [1e-4, 0, 1]])
+    H2 = np.array([[0.8, -0.1, 150], [0.1, 1.2, 60], [0, 2e-4, 1]])
+    Q = np.vstack([mvt.homtrans(H1, P[:20]) + rng.normal(0, 0.3, (20, 2)),
+                   mvt.homtrans(H2, P[20:]) + rng.normal(0, 0.1, (20, 2))])
+    kept = set()
+    for seed in range(4):
+        gen, ref_gen = np.random.default_rng(seed), np.random.default_rng(seed)
+        reference = homography_reference(P, Q, 500, 2.0, "lsq", ref_gen)
+        result = run(mvt.homography, P, Q, "ransac", 500, 2.0, rng=gen)
+        check_same(result, reference, gen, ref_gen)
+        kept.add(bool(result.inliers[20:].all()))
+    assert kept == {True}  # the less noisy plane wins the ties
