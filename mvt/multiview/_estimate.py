@@ -3,6 +3,7 @@ Release 2 ('eig', 'svd', 'pinv', 'lsq') and RANSAC."""
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -19,23 +20,28 @@ def normaliser(p: np.ndarray) -> np.ndarray:
     return similarity(*conditioning(p))
 
 
-def conditioning(p: np.ndarray) -> tuple[float, float, float]:
+def conditioning(p: np.ndarray, centred: tuple[np.ndarray, np.ndarray] | None = None
+                 ) -> tuple[float, float, float]:
     """``(s, tx, ty)`` of Hartley's conditioning ``p·s + (tx, ty)`` of (N, 2) points.
 
     The sums are NumPy's of ``p.mean(axis=0)`` and of ``mean()`` of the distances, in the same
-    order (one add.reduce each, without the temporaries of the (N, 2) expressions)."""
+    order (one add.reduce each, without the temporaries of the (N, 2) expressions).
+    ``centred``: :func:`centred` of ``p``, when the caller has it."""
     n = p.shape[0]
-    # mean(axis=0)'s own reduction: its order of summation depends on the memory layout of p
-    cx, cy = np.add.reduce(p, axis=0) / n
-    dx = p[:, 0] - cx
-    dy = p[:, 1] - cy
-    dx *= dx
-    dy *= dy
-    dx += dy
+    c, dx, dy = centred_xy(p) if centred is None else centred
+    dx = dx * dx
+    dx += dy * dy
     np.sqrt(dx, out=dx)
     dist = np.add.reduce(dx) / n
     s = float(np.sqrt(2.0) / dist) if dist > 0 else 1.0
-    return s, -s * float(cx), -s * float(cy)
+    return s, -s * float(c[0]), -s * float(c[1])
+
+
+def centred_xy(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The centroid ``c`` of (N, 2) points, ``p.mean(axis=0)`` (its own reduction, whose order of
+    summation depends on the memory layout of p), and the centred columns ``x - cx, y - cy``."""
+    c = np.add.reduce(p, axis=0) / p.shape[0]
+    return c, p[:, 0] - c[0], p[:, 1] - c[1]
 
 
 def similarity(s: float, tx: float, ty: float) -> np.ndarray:
@@ -58,8 +64,10 @@ def apply(T: np.ndarray, p: np.ndarray) -> np.ndarray:
     return p @ T[:2, :2].T + T[:2, 2]
 
 
-def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[np.ndarray, np.ndarray]:
-    """Two (N, 2) point sets of equal length with at least ``min_rows`` points, not collinear."""
+def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int, conditions: bool = False
+               ) -> tuple[Any, ...]:
+    """Two (N, 2) point sets of equal length with at least ``min_rows`` points, not collinear;
+    with ``conditions``, also their :func:`conditioning` (computed on the way)."""
     pa = check_points(Pa, func, "Pa", ncols=2)
     pb = check_points(Pb, func, "Pb", ncols=2)
     if pa.shape[0] != pb.shape[0]:
@@ -68,27 +76,27 @@ def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[np.ndarray, 
     if pa.shape[0] < min_rows:
         raise ValueError(f"{func}: needs at least {min_rows} corresponding points, "
                          f"got {pa.shape[0]}")
+    out: list[Any] = [pa, pb]
     for name, p in (("Pa", pa), ("Pb", pb)):
-        if not _spread(p):
+        centred = centred_xy(p)
+        if not _spread(p.shape[0], centred[1], centred[2]):
             q = p - p.mean(axis=0)
             s = np.linalg.svd(q, compute_uv=False)
             if s[0] == 0 or s[1] <= 1e-9 * s[0]:
                 raise ValueError(f"{func}: the points of {name!r} are all collinear (or "
                                  "identical)")
-    return pa, pb
+        if conditions:
+            out.append(conditioning(p, centred))
+    return tuple(out)
 
 
-def _spread(p: np.ndarray) -> bool:
-    """True when the (N, 2) points are certainly not collinear by check_pair's test (singular
-    values of the centred points ``s1 > 1e-9·s0``), from the 2x2 scatter matrix ``G = qᵀq``:
-    ``det G = s0²·s1²`` and ``trace G = s0² + s1²``, so ``det G > t·trace²`` means
-    ``s1/s0 > sqrt(t)`` (t >= 1e-10) up to the rounding of G's sums, which is below
-    ``4·N·eps·trace²``, and t exceeds that by 1e-10 (against the 1e-18 the test needs).
-    False (and NaN from overflow) leaves the decision to the SVD, as before."""
-    n = p.shape[0]
-    c = np.add.reduce(p, axis=0) / n
-    x = p[:, 0] - c[0]
-    y = p[:, 1] - c[1]
+def _spread(n: int, x: np.ndarray, y: np.ndarray) -> bool:
+    """True when the n points with centred coordinates x, y are certainly not collinear by
+    check_pair's test (singular values of the centred points ``s1 > 1e-9·s0``), from the 2x2
+    scatter matrix ``G = qᵀq``: ``det G = s0²·s1²`` and ``trace G = s0² + s1²``, so
+    ``det G > t·trace²`` means ``s1/s0 > sqrt(t)`` (t >= 1e-10) up to the rounding of G's sums,
+    which is below ``4·N·eps·trace²``, and t exceeds that by 1e-10 (against the 1e-18 the test
+    needs). False (and NaN from overflow) leaves the decision to the SVD, as before."""
     a, b, d = float(x @ x), float(x @ y), float(y @ y)
     t = 1e-10 + 8.0 * n * np.finfo(np.float64).eps
     return bool(a * d - b * b > t * (a + d) ** 2)
@@ -108,14 +116,54 @@ def triangular(A: np.ndarray) -> np.ndarray:
     while True:
         parts = []
         for i in range(0, A.shape[0], _QR_ROWS):
-            qr = lapack.dgeqrf(A[i:i + _QR_ROWS])[0]
-            parts.append(np.triu(qr[:n]))
+            r = lapack.dgeqrf(A[i:i + _QR_ROWS])[0][:n]
+            r[_below(r.shape, n)] = 0.0  # np.triu
+            parts.append(r)
         A = parts[0] if len(parts) == 1 else np.vstack(parts)
         if len(parts) == 1:
             break
     if A.shape[0] < n:
         A = np.vstack([A, np.zeros((n - A.shape[0], n))])
     return A
+
+
+@functools.lru_cache(maxsize=8)
+def _below(shape: tuple[int, int], n: int) -> np.ndarray:
+    """The mask of the elements below the diagonal of a (rows, n) array."""
+    return ~np.triu(np.ones(shape, dtype=bool))
+
+
+def svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``numpy.linalg.svd(A)`` of float64 (..., m, n) ``A``: its gufunc (``?gesdd``) called
+    directly, without the checks and conversions of the wrapper (a third of its time on 9x9)."""
+    if _GUFUNCS is None:
+        return np.linalg.svd(A)
+    with np.errstate(call=_svd_failed, invalid="call", over="ignore", divide="ignore",
+                     under="ignore"):
+        return _GUFUNCS.svd_f(A, signature="d->ddd")
+
+
+def _svd_failed(*_: Any) -> None:
+    raise np.linalg.LinAlgError("SVD did not converge")
+
+
+def inv(A: np.ndarray) -> np.ndarray:
+    """``numpy.linalg.inv(A)`` of float64 (..., n, n) ``A``, its gufunc (``?gesv``) directly."""
+    if _GUFUNCS is None:
+        return np.linalg.inv(A)
+    with np.errstate(call=_singular, invalid="call", over="ignore", divide="ignore",
+                     under="ignore"):
+        return _GUFUNCS.inv(A, signature="d->d")
+
+
+def _singular(*_: Any) -> None:
+    raise np.linalg.LinAlgError("Singular matrix")
+
+
+try:  # the gufuncs behind numpy.linalg (the same LAPACK calls, so the same bits: tested)
+    from numpy.linalg import _umath_linalg as _GUFUNCS
+except ImportError:  # pragma: no cover - another NumPy: the public functions
+    _GUFUNCS = None
 
 
 def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
@@ -135,7 +183,7 @@ def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
     # Every method depends on A only through AᵀA: replacing A by its (9, 9) triangular factor
     # (A = QR, |A h| = |R h| for every h) gives the same solutions from 9 rows instead of 2N.
     A = triangular(A)
-    _, s, Vt = np.linalg.svd(A)
+    _, s, Vt = svd(A)
     if s[7] <= 1e-12 * s[0]:
         raise ValueError(f"{func}: the points do not determine a unique {what} (degenerate "
                          "configuration, e.g. repeated points or too many on one line)")
@@ -146,7 +194,7 @@ def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
     cols = [j for j in range(9) if j != k]
     M, b = A[:, cols], -A[:, k]
     if how == "lsq":
-        x = np.linalg.lstsq(M, b, rcond=None)[0]
+        x = _lstsq_batch(M, b[:, None])[:, 0]  # numpy.linalg.lstsq(M, b, rcond=None)[0]
     elif how == "svd":
         x = np.linalg.pinv(M) @ b
     else:  # pinv: normal equations, as Release 2's inv(A'A)A'
@@ -220,7 +268,7 @@ def solve_batch(A: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
     B, m = A.shape[:2]
     R = np.zeros((B, 9, 9))
     R[:, :m] = np.linalg.qr(A, mode="r")  # triangular(A): the same ?geqrf, rows m.. zero
-    _, s, Vt = np.linalg.svd(R)
+    _, s, Vt = svd(R)
     ok = ~(s[:, 7] <= 1e-12 * s[:, 0])
     h = Vt[:, -1]
     if how == "eig":
@@ -246,19 +294,20 @@ def solve_batch(A: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _lstsq_batch(M: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``numpy.linalg.lstsq(M[i], b[i, :, 0], rcond=None)[0]`` for each i, as (B, n, 1).
-    ``lstsq`` takes one matrix; the gufunc behind it (``?gelsd``) takes a stack."""
-    try:
-        from numpy.linalg import _umath_linalg
-        gufunc = _umath_linalg.lstsq
-    except (ImportError, AttributeError):  # another NumPy: one call per matrix
-        return np.stack([np.linalg.lstsq(Mi, bi[:, 0], rcond=None)[0][:, None]
+    """``numpy.linalg.lstsq(M[i], b[i], rcond=None)[0]`` for each (m, n) ``M[i]`` and (m, 1)
+    ``b[i]`` of stacks (or of one), as (B, n, 1). ``lstsq`` takes one matrix; the gufunc behind
+    it (``?gelsd``) takes a stack."""
+    gufunc = getattr(_GUFUNCS, "lstsq", None)
+    if gufunc is None:  # another NumPy: one call per matrix
+        if M.ndim == 2:
+            return np.linalg.lstsq(M, b, rcond=None)[0]
+        return np.stack([np.linalg.lstsq(Mi, bi, rcond=None)[0]
                          for Mi, bi in zip(M, b, strict=True)])
 
     def fail(*_: Any) -> None:
         raise np.linalg.LinAlgError("SVD did not converge in Linear Least Squares")
 
-    rcond = np.finfo(np.float64).eps * max(M.shape[1:])
+    rcond = np.finfo(np.float64).eps * max(M.shape[-2:])
     with np.errstate(call=fail, invalid="call", over="ignore", divide="ignore",
                      under="ignore"):
         return gufunc(M, b, rcond, signature="ddd->ddid")[0]
@@ -472,7 +521,8 @@ def ransac(
             break
         new = np.all(errors(model) <= thresh, axis=1)
         if new.sum() < sample_size or np.array_equal(new, inliers):
-            break
+            # the final fit below would be this one again, on the same set
+            return model, new
         inliers = new
     model = fit(np.flatnonzero(inliers))
     if model is None:

@@ -27,6 +27,7 @@ from ._estimate import (
     similarity,
     solve,
     solve_batch,
+    svd,
 )
 from .homography import RansacResult, check_matrix33
 
@@ -50,12 +51,17 @@ def _design(xa: np.ndarray, ya: np.ndarray, xb: np.ndarray, yb: np.ndarray) -> n
 
 
 def _rank2(F: np.ndarray) -> np.ndarray:
-    U, s, Vt = np.linalg.svd(F)
-    return U @ np.diag([s[0], s[1], 0.0]) @ Vt
+    U, s, Vt = svd(F)
+    D = np.zeros((3, 3))
+    D[0, 0], D[1, 1] = s[0], s[1]
+    return U @ D @ Vt
 
 
-def _fit(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray:
-    ca, cb = conditioning(pa), conditioning(pb)
+def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float] | None = None,
+         cb: tuple[float, float, float] | None = None) -> np.ndarray:
+    """The fit on all of pa, pb; ``ca``, ``cb``: their conditioning when known."""
+    ca = conditioning(pa) if ca is None else ca
+    cb = conditioning(pb) if cb is None else cb
     f = solve(_design(*conditioned(pa, *ca), *conditioned(pb, *cb)), how, "fmatrix",
               "fundamental matrix")
     F = similarity(*cb).T @ _rank2(f.reshape(3, 3)) @ similarity(*ca)
@@ -74,7 +80,7 @@ def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np
     :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
     Ta, Tb = normaliser_batch(pa), normaliser_batch(pb)
     f, ok = solve_batch(_design_batch(apply_batch(Ta, pa), apply_batch(Tb, pb)), how)
-    U, s, Vt = np.linalg.svd(f.reshape(-1, 3, 3))
+    U, s, Vt = svd(f.reshape(-1, 3, 3))
     D = np.zeros((len(f), 3, 3))
     D[:, 0, 0], D[:, 1, 1] = s[:, 0], s[:, 1]
     F = np.swapaxes(Tb, 1, 2) @ (U @ D @ Vt) @ Ta  # Tb.T: the same strides as in _fit
@@ -167,8 +173,8 @@ def fmatrix(
     """
     how = check_how(how, "fmatrix")
     if how != "ransac":
-        pa, pb = check_pair("fmatrix", Pa, Pb, 8)
-        F = _fit(pa, pb, how)
+        pa, pb, ca, cb = check_pair("fmatrix", Pa, Pb, 8, conditions=True)
+        F = _fit(pa, pb, how, ca, cb)
         if log.isEnabledFor(logging.INFO):  # the distances cost as much as the fit
             log.info("fmatrix: maximum residual %f pix",
                      float(_line_distances(F, pa, pb)[:, 0].max()))

@@ -16,6 +16,7 @@ from ._estimate import (
     conditioned,
     conditioning,
     fit_each,
+    inv,
     normaliser_batch,
     ransac,
     ransac_args,
@@ -72,11 +73,14 @@ def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
     return A
 
 
-def _fit(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray:
-    ca, cb = conditioning(pa), conditioning(pb)
+def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float] | None = None,
+         cb: tuple[float, float, float] | None = None) -> np.ndarray:
+    """The fit on all of pa, pb; ``ca``, ``cb``: their conditioning when known."""
+    ca = conditioning(pa) if ca is None else ca
+    cb = conditioning(pb) if cb is None else cb
     h = solve(_design(*conditioned(pa, *ca), *conditioned(pb, *cb)), how, "homography",
               "homography")
-    H = np.linalg.inv(similarity(*cb)) @ h.reshape(3, 3) @ similarity(*ca)
+    H = inv(similarity(*cb)) @ h.reshape(3, 3) @ similarity(*ca)
     return scale_unit33(H)
 
 
@@ -85,7 +89,7 @@ def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np
     :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
     Ta, Tb = normaliser_batch(pa), normaliser_batch(pb)
     h, ok = solve_batch(_design_batch(apply_batch(Ta, pa), apply_batch(Tb, pb)), how)
-    H = np.linalg.inv(Tb) @ h.reshape(-1, 3, 3) @ Ta
+    H = inv(Tb) @ h.reshape(-1, 3, 3) @ Ta
     return scale_unit33_batch(H), ok
 
 
@@ -202,8 +206,8 @@ def homography(
     """
     how = check_how(how, "homography")
     if how != "ransac":
-        pa, pb = check_pair("homography", Pa, Pb, 4)
-        return _fit(pa, pb, how)
+        pa, pb, ca, cb = check_pair("homography", Pa, Pb, 4, conditions=True)
+        return _fit(pa, pb, how, ca, cb)
     n_iter, th, how2 = ransac_args("homography", iter, thresh, how2)
     pa, pb = check_pair("homography", Pa, Pb, 4)
 
@@ -221,7 +225,7 @@ def homography(
 
     def errors(H: np.ndarray) -> np.ndarray:
         try:
-            Hi = np.linalg.inv(H)
+            Hi = inv(H)
         except np.linalg.LinAlgError:
             return np.full((len(pa), 2), np.inf)
         e = np.empty((len(pa), 2))
@@ -240,7 +244,7 @@ def homography(
 
     def inliers_batch(Hs: np.ndarray) -> np.ndarray:
         try:
-            His = np.linalg.inv(Hs)
+            His = inv(Hs)
         except np.linalg.LinAlgError:  # one of them singular: each alone
             return np.array([np.all(errors(H) <= th, axis=1) for H in Hs])
         with np.errstate(all="ignore"):
