@@ -208,13 +208,14 @@ def test_fmatrix_ransac_is_the_sequential_algorithm(how2, seed, n, outliers, ite
 def test_draw_samples_are_generator_choice(n, k):
     # (3 * 2**30, 4): Lemire's method rejects about a quarter of the words
     for seed in range(3):
-        a, b = np.random.default_rng(seed), np.random.default_rng(seed)
-        for _ in range(seed):  # a half word pending or not
-            a.integers(0, 5)
-            b.integers(0, 5)
-        want = np.array([a.choice(n, size=k, replace=False) for _ in range(37)])
-        np.testing.assert_array_equal(_estimate.draw_samples(b, n, k, 37), want)
-        assert a.bit_generator.state == b.bit_generator.state
+        for m in (1, 5, 37):  # replayed as Python ints, and with NumPy
+            a, b = np.random.default_rng(seed), np.random.default_rng(seed)
+            for _ in range(seed):  # a half word pending or not
+                a.integers(0, 5)
+                b.integers(0, 5)
+            want = np.array([a.choice(n, size=k, replace=False) for _ in range(m)])
+            np.testing.assert_array_equal(_estimate.draw_samples(b, n, k, m), want)
+            assert a.bit_generator.state == b.bit_generator.state
 
 
 def test_draw_samples_other_bit_generator():

@@ -315,7 +315,7 @@ def _lstsq_batch(M: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def scale_unit33_batch(M: np.ndarray) -> np.ndarray:
     """:func:`scale_unit33` of each of a stack (B, 3, 3)."""
-    big = np.abs(M).max(axis=(1, 2))
+    big = np.abs(M).reshape(len(M), 9).max(axis=1)
     out = M / M[:, 2:3, 2:3]
     for i in np.flatnonzero(~(np.abs(M[:, 2, 2]) > 1e-10 * big)):
         out[i] = scale_unit33(M[i])
@@ -350,20 +350,72 @@ def _replay_choice(bg: Any, n: int, k: int, m: int) -> np.ndarray | None:
     pending = int(state["has_uint32"])
     need = (2 * k - 1) * m
     raw = bg.random_raw((need - pending + 1) // 2)
+    replay = _replay_few if m <= _FEW else _replay_many
+    idx = replay(raw, int(state["uinteger"]), pending, n, k, m)
+    if idx is None:
+        bg.state = state
+        return None
+    # a high half drawn and not used is kept for the next draw; the last one kept stays in the
+    # state when used (as NumPy leaves it)
+    state = bg.state
+    state["has_uint32"] = pending + 2 * len(raw) - need
+    state["uinteger"] = int(raw[-1] >> np.uint64(32))
+    bg.state = state
+    return idx
+
+
+# Up to this many samples the replay runs as Python ints (a NumPy call costs more than a sample)
+_FEW = 16
+
+
+def _tops(n: int, k: int) -> list[int]:
+    """The inclusive upper bounds of the 2k - 1 draws of a sample: Floyd's j = n - k .. n - 1,
+    then the shuffle's i = k - 1 .. 1."""
+    return [n - k + t for t in range(k)] + list(range(k - 1, 0, -1))
+
+
+def _replay_few(raw: np.ndarray, held: int, pending: int, n: int, k: int,
+                m: int) -> np.ndarray | None:
+    words = [held] if pending else []
+    for r in raw.tolist():
+        words += (r & 0xFFFFFFFF, r >> 32)
+    # Lemire's method rejects a word whose low half is below (2^32 - top - 1) mod (top + 1)
+    bounds = [(top + 1, (0xFFFFFFFF - top) % (top + 1)) for top in _tops(n, k)]
+    out, pos = [], 0
+    for _ in range(m):
+        idx: list[int] = []
+        for t in range(2 * k - 1):
+            mult, reject = bounds[t]
+            prod = words[pos] * mult
+            pos += 1
+            if prod & 0xFFFFFFFF < reject:
+                return None
+            val = prod >> 32
+            if t < k:  # Floyd: a value drawn before is replaced by j
+                idx.append(n - k + t if val in idx else val)
+            else:  # Fisher-Yates: swap i and val
+                i = 2 * k - 1 - t
+                idx[i], idx[val] = idx[val], idx[i]
+        out.append(idx)
+    return np.array(out, dtype=np.int64)
+
+
+def _replay_many(raw: np.ndarray, held: int, pending: int, n: int, k: int,
+                 m: int) -> np.ndarray | None:
+    need = (2 * k - 1) * m
     words = np.empty(pending + 2 * len(raw), dtype=np.uint64)
-    words[0] = state["uinteger"]  # overwritten when nothing is pending
+    words[0] = held  # overwritten when nothing is pending
     np.bitwise_and(raw, 0xFFFFFFFF, out=words[pending::2])
     np.right_shift(raw, 32, out=words[pending + 1::2])
     W = words[:need].reshape(m, 2 * k - 1)
-    # Floyd's j = n - k .. n - 1 (a draw in 0..j each), then the shuffle's i = k - 1 .. 1
-    top = np.array([n - k + t for t in range(k)] + list(range(k - 1, 0, -1)), dtype=np.uint64)
+    top = np.array(_tops(n, k), dtype=np.uint64)
     prod = W * (top + np.uint64(1))
-    # Lemire's method rejects a word whose low half is below (2^32 - top - 1) mod (top + 1)
-    rejected = ((prod & np.uint64(0xFFFFFFFF)) <
-                (np.uint64(0xFFFFFFFF) - top) % (top + np.uint64(1))).any(axis=1)
+    if ((prod & np.uint64(0xFFFFFFFF)) < (np.uint64(0xFFFFFFFF) - top) % (top + np.uint64(1))
+            ).any():
+        return None
     val = (prod >> np.uint64(32)).astype(np.int64)
     idx = val[:, :k]
-    for t in range(1, k):  # a value drawn before is replaced by j
+    for t in range(1, k):
         dup = (idx[:, :t] == idx[:, t:t + 1]).any(axis=1)
         idx[dup, t] = n - k + t
     rows = np.arange(m)
@@ -372,15 +424,6 @@ def _replay_choice(bg: Any, n: int, k: int, m: int) -> np.ndarray | None:
         here = idx[:, i].copy()
         idx[:, i] = idx[rows, j]
         idx[rows, j] = here
-    if rejected.any():
-        bg.state = state
-        return None
-    # a high half drawn and not used is kept for the next draw; the last one kept stays in the
-    # state when used (as NumPy leaves it)
-    state = bg.state
-    state["has_uint32"] = len(words) - need
-    state["uinteger"] = int(words[-1])
-    bg.state = state
     return idx
 
 
@@ -391,7 +434,8 @@ def _replay_matches() -> bool:
     """Whether the replay gives the samples and final state of ``Generator.choice`` here."""
     if not _REPLAY_OK:
         ok = True
-        for seed, n, k, m in ((1, 500, 4, 40), (2, 37, 8, 25), (3, 9, 8, 10)):
+        for seed, n, k, m in ((1, 500, 4, 40), (2, 37, 8, 25), (3, 9, 8, 10),
+                              (4, 500, 4, 5), (5, 20, 8, 3)):
             a, b = np.random.default_rng(seed), np.random.default_rng(seed)
             a.integers(0, 10)  # a pending half word
             b.integers(0, 10)

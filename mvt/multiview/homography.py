@@ -63,14 +63,20 @@ def _design(xe: np.ndarray, ye: np.ndarray, xd: np.ndarray, yd: np.ndarray) -> n
 
 
 def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
-    """:func:`_design` of each of a stack of samples (B, k, 2): (B, 2k, 9)."""
-    A = np.zeros((pa.shape[0], 2 * pa.shape[1], 9))
-    xe, ye, xd, yd = pa[..., 0], pa[..., 1], pb[..., 0], pb[..., 1]
-    A[:, 0::2, 0], A[:, 0::2, 1], A[:, 0::2, 2] = xe, ye, 1.0
-    A[:, 0::2, 6], A[:, 0::2, 7], A[:, 0::2, 8] = -xe * xd, -ye * xd, -xd
-    A[:, 1::2, 3], A[:, 1::2, 4], A[:, 1::2, 5] = xe, ye, 1.0
-    A[:, 1::2, 6], A[:, 1::2, 7], A[:, 1::2, 8] = -xe * yd, -ye * yd, -yd
-    return A
+    """:func:`_design` of each of a stack of samples (B, k, 2): (B, 2k, 9), C-ordered (the
+    stacked QR copies it)."""
+    B, k = pa.shape[:2]
+    A = np.zeros((B, k, 2, 9))
+    npa = -pa
+    A[:, :, 0, 0:2] = pa
+    A[:, :, 0, 2] = 1.0
+    A[:, :, 0, 6:8] = npa * pb[:, :, 0:1]  # -xe·xd, -ye·xd
+    A[:, :, 0, 8] = -pb[:, :, 0]
+    A[:, :, 1, 3:5] = pa
+    A[:, :, 1, 5] = 1.0
+    A[:, :, 1, 6:8] = npa * pb[:, :, 1:2]  # -xe·yd, -ye·yd
+    A[:, :, 1, 8] = -pb[:, :, 1]
+    return A.reshape(B, 2 * k, 9)
 
 
 def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float] | None = None,
