@@ -68,8 +68,8 @@ def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int, conditions: bool = Fa
                ) -> tuple[Any, ...]:
     """Two (N, 2) point sets of equal length with at least ``min_rows`` points, not collinear;
     with ``conditions``, also their :func:`conditioning` (computed on the way)."""
-    pa = check_points(Pa, func, "Pa", ncols=2)
-    pb = check_points(Pb, func, "Pb", ncols=2)
+    pa = _points(Pa, func, "Pa")
+    pb = _points(Pb, func, "Pb")
     if pa.shape[0] != pb.shape[0]:
         raise ValueError(f"{func}: 'Pa' and 'Pb' must have the same number of points, got "
                          f"{pa.shape[0]} and {pb.shape[0]}")
@@ -88,6 +88,17 @@ def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int, conditions: bool = Fa
         if conditions:
             out.append(conditioning(p, centred))
     return tuple(out)
+
+
+def _points(P: Any, func: str, name: str) -> np.ndarray:
+    """``check_points(P, func, name)``; a finite, contiguous (N, 2) float64 array as it is
+    (check_points' copy keeps its layout, so the sums over it are the same; nothing here writes
+    to it)."""
+    if type(P) is np.ndarray and P.dtype == np.float64 and P.dtype.isnative and P.ndim == 2 \
+            and P.shape[1] == 2 and (P.flags.c_contiguous or P.flags.f_contiguous) \
+            and np.isfinite(P).all():
+        return P
+    return check_points(P, func, name, ncols=2)
 
 
 def _spread(n: int, x: np.ndarray, y: np.ndarray) -> bool:
