@@ -78,8 +78,12 @@ def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
     """:func:`_fit` of each of a stack of minimal samples (B, 8, 2), with the bits of
     :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
-    Ta, Tb = normaliser_batch(pa), normaliser_batch(pb)
-    f, ok = solve_batch(_design_batch(apply_batch(Ta, pa), apply_batch(Tb, pb)), how)
+    both = np.concatenate([pa, pb])  # conditioned together: half the NumPy calls
+    T = normaliser_batch(both)
+    q = apply_batch(T, both)
+    B = len(pa)
+    Ta, Tb = T[:B], T[B:]
+    f, ok = solve_batch(_design_batch(q[:B], q[B:]), how)
     U, s, Vt = svd(f.reshape(-1, 3, 3))
     D = np.zeros((len(f), 3, 3))
     D[:, 0, 0], D[:, 1, 1] = s[:, 0], s[:, 1]

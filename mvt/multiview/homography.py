@@ -93,8 +93,12 @@ def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
     """:func:`_fit` of each of a stack of minimal samples (B, 4, 2), with the bits of
     :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
-    Ta, Tb = normaliser_batch(pa), normaliser_batch(pb)
-    h, ok = solve_batch(_design_batch(apply_batch(Ta, pa), apply_batch(Tb, pb)), how)
+    both = np.concatenate([pa, pb])  # conditioned together: half the NumPy calls
+    T = normaliser_batch(both)
+    q = apply_batch(T, both)
+    B = len(pa)
+    Ta, Tb = T[:B], T[B:]
+    h, ok = solve_batch(_design_batch(q[:B], q[B:]), how)
     H = inv(Tb) @ h.reshape(-1, 3, 3) @ Ta
     return scale_unit33_batch(H), ok
 
