@@ -1,6 +1,6 @@
 """Two-view geometry beside single-threaded OpenCV: homography and fundamental-matrix estimation
 (linear and RANSAC) and homtrans. mvt solves each fit on the 9x9 triangular factor of its design
-matrix (NumPy/LAPACK); RANSAC fits and scores its hypotheses in blocks of 8 to 64 (stacked
+matrix (NumPy/LAPACK); RANSAC fits and scores its hypotheses in blocks of up to 64 (stacked
 LAPACK calls, the same samples and results as one at a time), homtrans is a kernel.
 Like for like, OpenCV does more: findHomography refines the linear fit by Levenberg-Marquardt on
 the transfer error (method 0 and RANSAC), which mvt's homography does not; fmatrix computes the

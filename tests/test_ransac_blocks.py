@@ -169,7 +169,7 @@ def test_homography_ransac_stops_where_the_sequential_one_does():
         counted = np.random.default_rng(seed)
         for _ in range(stopped):
             counted.choice(len(P), size=4, replace=False)
-        assert 8 < stopped < 2000  # the stopping rule, not the limit, and not the first block
+        assert 16 < stopped < 2000  # the stopping rule, not the limit, nor the first block
         assert gen.bit_generator.state == counted.bit_generator.state
 
 

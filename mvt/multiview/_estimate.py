@@ -517,16 +517,21 @@ def ransac(
 
     # hypotheses per block: the (block, N) distances of a block stay within 2 MB
     max_block = int(min(_RANSAC_BLOCK, max(1, 2 ** 18 // max(n, 1))))
-    block = min(8, max_block)
+    block = min(16, max_block)
     best_count, best = -1, None
     best_err: float | None = np.inf
     best_model: np.ndarray | None = None  # its total error, best_err, is computed on a tie
     needed, i = iterations, 0
     while i < min(iterations, needed):
-        # blocks grow from 8: until a first consensus bounds `needed`, a block may run past
-        # where RANSAC stops, and the hypotheses beyond it are fitted for nothing
-        m = min(block, min(iterations, needed) - i)
-        block = min(2 * block, max_block)
+        # Until a consensus bounds `needed`, blocks grow from 16 (a block may run past where
+        # RANSAC stops, and the hypotheses beyond it are fitted for nothing); then a block
+        # runs to `needed`, which better hypotheses only lower: a few fits wasted cost less
+        # than another block's NumPy calls.
+        if needed < iterations:
+            m = min(max_block, needed - i)
+        else:
+            m = min(block, iterations - i)
+            block = min(2 * block, max_block)
         state = gen.bit_generator.state if shared else None
         idx = draw_samples(gen, n, sample_size, m)
         models, valid = fit_batch(idx)
