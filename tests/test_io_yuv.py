@@ -3,6 +3,7 @@ yuvread, yuv2rgb)."""
 
 from __future__ import annotations
 
+import functools
 import io
 import os
 import threading
@@ -418,3 +419,34 @@ def test_yuv_kernel_mixed_plane_dtypes_and_thread_count():
     for n in (1, 2, 3):  # 300k pixels: bands of chroma rows on 2 and 3 threads
         with num_threads(n):
             np.testing.assert_array_equal(mvt.yuv2rgb2(y, u, v), ref)
+
+
+@functools.cache
+def _every_code_triple(color_range):
+    """4:4:4 frames of all 2**24 (Y, Cb, Cr) triples, 16 values of Y a frame (rows run over Y
+    and Cb, columns over Cr), each with its RGB from the float64 NumPy conversion."""
+    codes = np.arange(256, dtype=np.uint8)
+    u = np.tile(np.repeat(codes, 256).reshape(256, 256), (16, 1))   # (4096, 256)
+    v = np.tile(codes, (4096, 1))
+    frames = []
+    for y0 in range(0, 256, 16):
+        y = np.repeat(np.arange(y0, y0 + 16, dtype=np.uint8), 65536).reshape(4096, 256)
+        ref = mvt.yuv2rgb2(*(p.astype(np.int16) for p in (y, u, v)), color_range=color_range)
+        frames.append((y0, y, ref))
+    return u, v, frames
+
+
+@pytest.mark.parametrize("color_range", ["limited", "full"])
+def test_yuv_integer_kernel_on_every_8bit_code_triple(backend, color_range):
+    # yuv_rgb8's integer arithmetic against the float64 NumPy conversion on every 8-bit
+    # (Y, Cb, Cr). Full range has exact ties (Cb = 3 puts blue exactly halfway between two
+    # levels: 1.772 * (3 - 128) = -221.5), which the kernel must leave to the table
+    # arithmetic; without that, 15 pixels of the first frame differ.
+    if backend == "python":
+        pytest.skip("2**24 pixels in plain Python; the compiled kernel is the same source")
+    from mvt.io.yuv import _levels, _to_rgb_kernel
+
+    u, v, frames = _every_code_triple(color_range)
+    for y0, y, ref in frames:
+        got = _to_rgb_kernel(y, u, v, _levels(color_range, 8), 8, 1, 1, backend)
+        np.testing.assert_array_equal(got, ref, err_msg=f"Y = {y0}..{y0 + 15}")

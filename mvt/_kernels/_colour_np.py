@@ -1,15 +1,15 @@
 """The NumPy backend of :mod:`mvt._kernels._colour`: the 3x3 matrix applied to blocks of
 pixels, one output column at a time, in the kernel's order of sums (bit-identical results).
 Blocks of 32768 pixels keep the strided reads of the channels and the temporaries in the cache
-(a 512x512 image 1.5x faster than in one block). ``homtrans`` and ``yuv_rgb`` are the kernels'
-arithmetic on whole arrays, in the same order.
+(a 512x512 image 1.5x faster than in one block). ``homtrans``, ``yuv_rgb`` and ``yuv_rgb8`` are the
+kernels' arithmetic on whole arrays, in the same order.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["apply3x3", "homtrans", "yuv_rgb"]
+__all__ = ["apply3x3", "homtrans", "yuv_rgb", "yuv_rgb8"]
 
 _BLOCK = 32768
 
@@ -62,3 +62,42 @@ def yuv_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: 
         plane += 0.5
         np.floor(plane, out=plane)
         rgb[..., c] = plane
+
+
+def yuv_rgb8(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: np.ndarray,
+             g_u: np.ndarray, g_v: np.ndarray, b_u: np.ndarray, par: np.ndarray, fy: int,
+             fx: int, out: np.ndarray) -> None:
+    """:func:`yuv_rgb` for 8-bit codes in the kernel's integer arithmetic (its docstring says
+    why the results are the same): per chroma sample ``K = 2**20 (floor(q c) + 0.5 - p y0) /
+    q``, per pixel ``(A Y + K) >> 20`` clipped to 0..255; the samples whose ``q c`` is within
+    1e-6 of an integer recomputed from the tables."""
+    a = np.int32(par[0])
+    half, ar, agu, agv, ab, kscale, koff, c0, top = (float(x) for x in par[1:])
+    rows, cols = y.shape
+    du = u.astype(np.float64) - c0
+    dv = v.astype(np.float64) - c0
+    near = np.ones(u.shape)
+    ks = []
+    for qc in (ar * dv + half, half - (agu * du + agv * dv), ab * du + half):
+        m = (qc + 32768.0).astype(np.int64).astype(np.float64) - 32768.0
+        near *= (qc - m) * (1.0 - (qc - m))
+        k = (kscale * m + koff).astype(np.int32)
+        ks.append(np.repeat(np.repeat(k, fy, axis=0), fx, axis=1)[:rows, :cols])
+    ay = a * y.astype(np.int32)
+    rgb = out.reshape(rows, cols, 3)
+    for c, k in enumerate(ks):
+        rgb[..., c] = np.clip((ay + k) >> 20, 0, 255)
+    ti, tj = np.nonzero(near < 6.25e-8)
+    if ti.size:   # near ties: the table arithmetic of yuv_rgb on the pixels they cover
+        mask = np.zeros(u.shape, bool)
+        mask[ti, tj] = True
+        mask = np.repeat(np.repeat(mask, fy, axis=0), fx, axis=1)[:rows, :cols]
+        iy, ix = np.nonzero(mask)
+        cu8, cv8 = u[iy // fy, ix // fx], v[iy // fy, ix // fx]
+        lum = luma[y[iy, ix]]
+        for c, plane in enumerate((lum + r_v[cv8], (lum - g_u[cu8]) - g_v[cv8], lum + b_u[cu8])):
+            np.clip(plane, 0.0, 1.0, out=plane)
+            plane *= top
+            plane += 0.5
+            np.floor(plane, out=plane)
+            rgb[iy, ix, c] = plane

@@ -37,9 +37,9 @@ kernels = [
 # so baseline only: ismooth uint8 -6 % and float64 -11 %, iharris -6 %, imatch 0 %. AVX-512
 # over AVX2 (an earlier machine with AVX-512): 5x5 median -18 %; imorph uint8 5x5 -13 %,
 # ismooth -11 %, iharris -2 %, imatch's direct sums -31 % in the kernel but about -11 % of
-# the call.
+# the call. yuv2rgb2 1024x1024 4:2:0 uint8 (_colour.yuv_rgb8, integer arithmetic): 4.0 -> 1.6 ms.
 simd_gain = {
-  'avx2': ['_canny', '_morph', '_rank', '_mono'],
+  'avx2': ['_canny', '_morph', '_rank', '_mono', '_colour'],
   'avx512': ['_rank'],
 }
 simd_flags = {

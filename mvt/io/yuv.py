@@ -492,35 +492,48 @@ def _codes(p: np.ndarray, top: int) -> bool:
     return p.dtype.kind in "ub" and p.dtype.itemsize <= 2 and int(p.max()) <= top
 
 
-# the _colour.yuv_rgb kernel's time per output pixel, in ns, for run_bands (measured here at
-# 1024x1024 4:2:0 uint8, one thread)
+# the _colour kernels' time per output pixel, in ns, for run_bands (measured here at 1024x1024
+# 4:2:0, one thread: yuv_rgb on 10-bit codes, yuv_rgb8 on 8-bit ones)
 _YUV_NS = 6.0
+_YUV8_NS = 1.0
 
 
 def _to_rgb_kernel(y: np.ndarray, u: np.ndarray, v: np.ndarray,
                    levels: tuple[float, float, float, float, int], bits: int, fy: int,
                    fx: int, backend: str | None = None) -> np.ndarray:
-    """:func:`_to_rgb` for planes of codes (the usual case): one pass of the ``_colour`` kernel
-    over the pixels, with the tables of each code's term that ``_scaled`` makes; the same
-    arithmetic as the NumPy code below it, in the same order (tested bit for bit)."""
+    """:func:`_to_rgb` for planes of codes (the usual case): one pass of a ``_colour`` kernel
+    over the pixels. Above 8 bits ``yuv_rgb`` looks up each code's term in the tables that
+    ``_scaled`` makes and does the NumPy code's arithmetic in its order; 8-bit codes go to
+    ``yuv_rgb8``, integer arithmetic that gives the same results (tested on every (Y, Cb, Cr)
+    code triple) and vectorises."""
     from .._kernels import load, run_bands
 
     y0, ys, c0, cs, top = levels
     luma = (np.arange(top + 1, dtype=np.float64) - y0) / ys
     chroma = (np.arange(top + 1, dtype=np.float64) - c0) / cs
     tables = [luma, _R_CR * chroma, _G_CB * chroma, _G_CR * chroma, _B_CB * chroma]
-    code = np.uint8 if bits == 8 and y.dtype == u.dtype == v.dtype == np.uint8 else np.uint16
+    code = np.uint8 if bits == 8 else np.uint16   # every code is <= top (checked by _codes)
     y, u, v = (np.ascontiguousarray(p, dtype=code) for p in (y, u, v))
     rows, cols = y.shape
     out = np.empty((rows, cols, 3), np.uint8 if bits == 8 else np.uint16)
     flat = out.reshape(rows, 3 * cols)
-    kernel = load("_colour", backend).yuv_rgb
+    kernels = load("_colour", backend)
+    gain = Fraction(int(top), int(ys))            # the luma gain in lowest terms
+    p, q = gain.numerator, gain.denominator
+    scale = float(1 << 20)
+    gains = [q * top * g / cs for g in (_R_CR, _G_CB, _G_CR, _B_CB)]
+    par = np.array([round(scale * p / q), q / 2, *gains, scale / q, scale * (0.5 - p * y0) / q,
+                    c0, top])
 
-    def body(c0: int, c1: int) -> None:  # chroma rows c0:c1, luma rows c0*fy:c1*fy
-        r0, r1 = c0 * fy, min(c1 * fy, rows)
-        kernel(y[r0:r1], u[c0:c1], v[c0:c1], *tables, fy, fx, float(top), flat[r0:r1])
+    def body(k0: int, k1: int) -> None:  # chroma rows k0:k1, luma rows k0*fy:k1*fy
+        r0, r1 = k0 * fy, min(k1 * fy, rows)
+        if bits == 8:
+            kernels.yuv_rgb8(y[r0:r1], u[k0:k1], v[k0:k1], *tables, par, fy, fx, flat[r0:r1])
+        else:
+            kernels.yuv_rgb(y[r0:r1], u[k0:k1], v[k0:k1], *tables, fy, fx, float(top),
+                            flat[r0:r1])
 
-    run_bands(body, u.shape[0], cols * fy, _YUV_NS)
+    run_bands(body, u.shape[0], cols * fy, _YUV_NS if bits > 8 else _YUV8_NS)
     return out
 
 
