@@ -226,6 +226,41 @@ def test_ipyramid_of_any_dtype_equals_that_of_its_float64_copy(camera, dtype):
         np.testing.assert_array_equal(a, b)
 
 
+def test_pyramid5_is_sepconv_bit_for_bit(backend):
+    # ipyramid's five-tap levels (sigma = 1) use _sepconv.pyramid5 for the rows whose source
+    # rows are all inside the image: the same sums as sepconv, to the bit, for both dtypes
+    # the kernel takes, odd and even sizes, negative zeros, and any split into bands
+    from mvt._kernels import load
+    from mvt.filters.linear import _gauss1d
+
+    kernel = load("_sepconv", backend)
+    g = _gauss1d(1.0)
+    rng = np.random.default_rng(5)
+    for h, w in [(5, 5), (6, 9), (11, 8), (40, 33), (3, 7)]:
+        for im in (rng.integers(0, 256, (h, w)).astype(np.uint8),
+                   rng.standard_normal((h, w)) * np.where(rng.random((h, w)) < 0.2, 0.0, 1.0)
+                   * -1.0):
+            ho, wo = (h + 1) // 2, (w + 1) // 2
+            ref = np.zeros((ho, wo))
+            kernel.sepconv(im, g, g, 0, 2, 0, ref)
+            hi = (h - 3) // 2 + 1         # rows 1 .. hi - 1 have all five source rows
+            for a, b in [(1, hi), (1, max(hi - 1, 1)), (min(2, hi), hi)]:
+                if a >= b:
+                    continue
+                got = ref.copy()
+                got[a:b] = 0.0
+                kernel.pyramid5(im, g, a, b, got[a:b])
+                np.testing.assert_array_equal(got, ref)
+                assert np.array_equal(np.signbit(got), np.signbit(ref))
+    # and through ipyramid, whose other sigmas still go to sepconv alone
+    im = rng.integers(0, 256, (37, 52)).astype(np.uint8)
+    for sigma in (1, 1.5):
+        plain = mvt.ipyramid(im.astype(np.float64), sigma)
+        for a, b in zip(mvt.ipyramid(im, sigma)[1:], plain[1:], strict=True):
+            np.testing.assert_array_equal(a, b)
+        np.testing.assert_allclose(plain[1], same(im, mvt.kgauss(sigma))[::2, ::2], atol=1e-12)
+
+
 def test_ishrink_manual_example(camera):
     s = mvt.ishrink(camera, 2, 4)
     assert s.shape == (128, 128)

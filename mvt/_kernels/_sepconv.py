@@ -35,6 +35,7 @@ def sepconv(im, kcol, krow, replicate, step, yo0, out):
     # row kernel's reach beyond the image: zeros, or the border values when replicating
     pl = max(nr - 1 - rr, 0)
     buf = np.zeros(w + nr - 1)
+    col = buf[pl:pl + w]   # a view: indexed buf[pl + x], the loops were not vectorised
     for yo in range(ho):
         y = (yo0 + yo) * step
         for x in range(w):
@@ -49,9 +50,14 @@ def sepconv(im, kcol, krow, replicate, step, yo0, out):
                 r1 = min(max(y0 - 1, 0), h - 1)
                 r2 = min(max(y0 - 2, 0), h - 1)
                 k0, k1, k2 = kcol[t0], kcol[t0 + 1], kcol[t0 + 2]
+                # 1-D row views: indexed im[r0, x] (and out[yo, xo] below), gcc found
+                # "control flow in loop" and did not vectorise
+                a0 = im[r0]
+                a1 = im[r1]
+                a2 = im[r2]
                 for x in range(w):   # float(): float32 pixels are weighted in double precision
-                    buf[pl + x] = (((buf[pl + x] + k0 * float(im[r0, x]))
-                                    + k1 * float(im[r1, x])) + k2 * float(im[r2, x]))
+                    col[x] = (((col[x] + k0 * float(a0[x])) + k1 * float(a1[x]))
+                              + k2 * float(a2[x]))
                 continue
             for t in range(t0, min(t0 + 3, nc)):
                 yy = y + rc - t
@@ -59,10 +65,10 @@ def sepconv(im, kcol, krow, replicate, step, yo0, out):
                     if replicate == 0:
                         continue
                     yy = 0 if yy < 0 else h - 1
-                yy = max(yy, 0)       # known >= 0: the loop vectorises
+                a0 = im[max(yy, 0)]
                 k = kcol[t]
                 for x in range(w):
-                    buf[pl + x] += k * float(im[yy, x])
+                    col[x] += k * float(a0[x])
         if replicate != 0:
             for x in range(pl):
                 buf[x] = buf[pl]
@@ -70,35 +76,65 @@ def sepconv(im, kcol, krow, replicate, step, yo0, out):
                 buf[pl + w + x] = buf[pl + w - 1]
         # along the row: out[yo, xo] = sum_t krow[t] * buf[pl + xo * step + rr - t], three taps
         # per pass, in the order of t
+        row = out[yo]
         for t0 in range(0, nr, 3):
             o = max(pl + rr - t0, 2)      # >= 2 when three taps follow
             if t0 + 3 <= nr:
                 k0, k1, k2 = krow[t0], krow[t0 + 1], krow[t0 + 2]
+                b = buf[o - 2:]   # views at literal offsets, as col above
                 if step == 1:
                     for xo in range(wo):
-                        q = xo + o
-                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
-                                       + k2 * buf[q - 2])
+                        row[xo] = (((row[xo] + k0 * b[xo + 2]) + k1 * b[xo + 1]) + k2 * b[xo])
                 elif step == 2:   # a stride known to the compiler: the loads vectorise
                     for xo in range(wo):
-                        q = 2 * xo + o
-                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
-                                       + k2 * buf[q - 2])
+                        q = 2 * xo
+                        row[xo] = (((row[xo] + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
                 else:
                     for xo in range(wo):
-                        q = step * xo + o
-                        out[yo, xo] = (((out[yo, xo] + k0 * buf[q]) + k1 * buf[q - 1])
-                                       + k2 * buf[q - 2])
+                        q = step * xo
+                        row[xo] = (((row[xo] + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
             else:
                 for t in range(t0, nr):
-                    o1 = max(pl + rr - t, 0)
+                    b = buf[max(pl + rr - t, 0):]
                     k = krow[t]
                     if step == 1:
                         for xo in range(wo):
-                            out[yo, xo] += k * buf[xo + o1]
+                            row[xo] += k * b[xo]
                     elif step == 2:
                         for xo in range(wo):
-                            out[yo, xo] += k * buf[2 * xo + o1]
+                            row[xo] += k * b[2 * xo]
                     else:
                         for xo in range(wo):
-                            out[yo, xo] += k * buf[step * xo + o1]
+                            row[xo] += k * b[step * xo]
+
+
+#pythran export pyramid5(float64[:,:] order(C), float64[:], int, int, float64[:,:] order(C))
+#pythran export pyramid5(uint8[:,:] order(C), float64[:], int, int, float64[:,:] order(C))
+def pyramid5(im, k, yo0, yo1, out):
+    """``sepconv(im, k, k, 0, 2, ...)`` for a kernel of five taps (ipyramid's sigma = 1), output
+    rows ``yo0 <= yo < yo1`` of the whole result, all of whose five source rows ``2 yo - 2 ..
+    2 yo + 2`` lie inside the image; ``out`` holds the result's rows from ``yo0`` on. Each pass
+    sums its five taps in one expression, in sepconv's order and from the same +0.0, so the
+    results are the same to the bit; the column sums are stored once instead of twice, and
+    every tap reads the image row directly."""
+    w = im.shape[1]
+    wo = out.shape[1]
+    k0, k1, k2, k3, k4 = k[0], k[1], k[2], k[3], k[4]
+    buf = np.zeros(w + 4)   # two zeros each side: the row kernel's reach beyond the image
+    for yo in range(yo0, yo1):
+        y = max(2 * yo, 2)  # >= 2: the rows y - 2 .. y + 2 below are known to be >= 0
+        # 1-D row views: indexed im[y + 2, x] (an index not bounded by the loop), gcc found
+        # control flow in the loop and did not vectorise it
+        a0 = im[y + 2]
+        a1 = im[y + 1]
+        a2 = im[y]
+        a3 = im[y - 1]
+        a4 = im[y - 2]
+        for x in range(w):
+            buf[2 + x] = ((((0.0 + k0 * float(a0[x])) + k1 * float(a1[x])) + k2 * float(a2[x]))
+                          + k3 * float(a3[x])) + k4 * float(a4[x])
+        row = out[max(yo - yo0, 0)]
+        for xo in range(wo):
+            q = 2 * xo
+            row[xo] = ((((0.0 + k0 * buf[q + 4]) + k1 * buf[q + 3]) + k2 * buf[q + 2])
+                       + k3 * buf[q + 1]) + k4 * buf[q]

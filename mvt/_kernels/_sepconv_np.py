@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["sepconv"]
+__all__ = ["pyramid5", "sepconv"]
 
 
 # output rows per pass: bands of ~256 KiB of float64 intermediates stay in the cache (a
@@ -63,3 +63,10 @@ def _band(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, st
         o = pl + rr - t
         np.multiply(krow[t], buf[:, o:o + step * (wo - 1) + 1:step], out=tmp)
         out += tmp
+
+
+def pyramid5(im: np.ndarray, k: np.ndarray, yo0: int, yo1: int, out: np.ndarray) -> None:
+    """``_sepconv.pyramid5``: output rows ``yo0:yo1`` of ``sepconv(im, k, k, 0, 2, ...)`` for a
+    five-tap ``k``, into ``out`` (zeros, the rows from ``yo0`` on); the compiled kernel makes
+    the same sums in the same order, so this is sepconv itself."""
+    sepconv(im, k, k, 0, 2, yo0, out[:yo1 - yo0])

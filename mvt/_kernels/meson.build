@@ -38,8 +38,10 @@ kernels = [
 # over AVX2 (an earlier machine with AVX-512): 5x5 median -18 %; imorph uint8 5x5 -13 %,
 # ismooth -11 %, iharris -2 %, imatch's direct sums -31 % in the kernel but about -11 % of
 # the call. yuv2rgb2 1024x1024 4:2:0 uint8 (_colour.yuv_rgb8, integer arithmetic): 4.0 -> 1.6 ms.
+# _sepconv once its loops read rows through 1-D views (so that they vectorise at all), sepconv
+# 2048x2048 9x9 baseline -> AVX2: uint8 20.9 -> 17.0 ms (-19 %), float64 21.5 -> 14.4 (-33 %).
 simd_gain = {
-  'avx2': ['_canny', '_morph', '_rank', '_mono', '_colour'],
+  'avx2': ['_canny', '_morph', '_rank', '_mono', '_colour', '_sepconv'],
   'avx512': ['_rank'],
 }
 simd_flags = {

@@ -352,12 +352,25 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     g = _gauss1d(sigma, "ipyramid")
     source = kernel_input(im)   # uint8 and float64 as they are, others as exact float64
 
+    def band(p: np.ndarray, q: np.ndarray, y0: int, y1: int) -> None:
+        # output rows y0:y1 of level q from plane p; with five taps (sigma = 1) the rows whose
+        # source rows are all inside the image go to pyramid5 (the same sums, a third faster)
+        a, b = max(y0, 1), min(y1, (p.shape[0] - 3) // 2 + 1)
+        if g.size != 5 or a >= b:
+            kernel.sepconv(p, g, g, 0, 2, y0, q[y0:y1])
+            return
+        if y0 < a:
+            kernel.sepconv(p, g, g, 0, 2, y0, q[y0:a])
+        kernel.pyramid5(p, g, a, b, q[a:b])
+        if b < y1:
+            kernel.sepconv(p, g, g, 0, 2, b, q[b:y1])
+
     def levels(plane: np.ndarray) -> list[np.ndarray]:
         # the kernel called directly: the small levels cost little more than their call
         out = []
         for _ in range(N):
             level = new_image(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2), zero=True)
-            run_bands(lambda y0, y1, p=plane, q=level: kernel.sepconv(p, g, g, 0, 2, y0, q[y0:y1]),
+            run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),
                       *level.shape, sepconv_cost(g.size, g.size, 2))
             out.append(level)
             plane = level
