@@ -416,9 +416,13 @@ def test_yuv_kernel_mixed_plane_dtypes_and_thread_count():
     np.testing.assert_array_equal(mvt.yuv2rgb2(y.astype(np.uint16), u, v), ref)
     from mvt._kernels import num_threads
 
-    for n in (1, 2, 3):  # 300k pixels: bands of chroma rows on 2 and 3 threads
+    y10, u10, v10 = _random_planes(rng, 600, 500, 2, 2, 10, np.uint16)
+    ref10 = mvt.yuv2rgb2(y10.astype(np.int16), u10.astype(np.int16), v10.astype(np.int16),
+                         bits=10)
+    for n in (1, 2, 3):  # 300k pixels: 10-bit codes in bands of chroma rows on 2 and 3 threads
         with num_threads(n):
             np.testing.assert_array_equal(mvt.yuv2rgb2(y, u, v), ref)
+            np.testing.assert_array_equal(mvt.yuv2rgb2(y10, u10, v10, bits=10), ref10)
 
 
 @functools.cache

@@ -492,10 +492,9 @@ def _codes(p: np.ndarray, top: int) -> bool:
     return p.dtype.kind in "ub" and p.dtype.itemsize <= 2 and int(p.max()) <= top
 
 
-# the _colour kernels' time per output pixel, in ns, for run_bands (measured here at 1024x1024
-# 4:2:0, one thread: yuv_rgb on 10-bit codes, yuv_rgb8 on 8-bit ones)
+# the _colour.yuv_rgb kernel's time per output pixel, in ns, for run_bands (measured here at
+# 1024x1024 4:2:0, one thread; 10-bit codes: 8-bit ones go to yuv_rgb8 on one thread)
 _YUV_NS = 6.0
-_YUV8_NS = 1.0
 
 
 def _to_rgb_kernel(y: np.ndarray, u: np.ndarray, v: np.ndarray,
@@ -533,7 +532,14 @@ def _to_rgb_kernel(y: np.ndarray, u: np.ndarray, v: np.ndarray,
             kernels.yuv_rgb(y[r0:r1], u[k0:k1], v[k0:k1], *tables, fy, fx, float(top),
                             flat[r0:r1])
 
-    run_bands(body, u.shape[0], cols * fy, _YUV_NS if bits > 8 else _YUV8_NS)
+    if bits == 8:
+        # one thread: two were slower at every size measured (wall time, medians of 40
+        # alternating calls, load average 3.5 on 2 cores: 1024x1024 1.73 -> 6.3 ms, 2048x2048
+        # 11.0 -> 15.5 ms; the best calls 1.60 -> 1.30 and 6.7 -> 8.7 ms): the kernel is about
+        # as fast as the page faults of the fresh output, which threads do not share out
+        body(0, u.shape[0])
+    else:
+        run_bands(body, u.shape[0], cols * fy, _YUV_NS)
     return out
 
 
