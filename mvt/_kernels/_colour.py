@@ -1,6 +1,7 @@
 """Colour kernels: a 3x3 matrix applied to every row of an (N, 3) array (rgb2xyz), a
 homography applied to points (homtrans) and BT.601 Y'CbCr to RGB with chroma replication
-(yuv2rgb2).
+(yuv2rgb2): from tables of each code's term (yuv_rgb, 9 to 16 bits), and for 8-bit codes in
+integer arithmetic with the same results (yuv_rgb8).
 
 NumPy's ``rgb @ M.T`` on an ``(H, W, 3)`` image is a batch of tiny matrix products and several
 times slower than one pass over the pixels; this is that pass. The other two are one pass each
