@@ -19,7 +19,7 @@ from hypothesis.extra.numpy import arrays
 import mvt
 from mvt.data import path as data_path
 from mvt.morphology import _network as network
-from mvt.morphology import morph, rank
+from mvt.morphology import morph, rank, stats
 from mvt.morphology._window import parse_se
 from mvt.morphology.morph import _imorph, _open_close
 from mvt.morphology.rank import _irank
@@ -230,6 +230,32 @@ def test_imorph_in_threads_matches_brute_force(backend, name, edge, monkeypatch)
                                                   brute(im, se, f, edge, dtype))
     finally:
         mvt.set_num_threads(previous)
+
+
+@pytest.mark.parametrize("edge", EDGES)
+def test_imorph_small_uint8_rectangles_match_brute_force(backend, edge, monkeypatch):
+    # Every rectangle of 2-5 rows and 1-5 columns (uint8: the kernel's min_rect, two output
+    # rows at a time), and 6 rows (min_runs); odd and even heights, narrower than the padding,
+    # on 3 threads with bands of any size: pairs start at every band's first row.
+    from mvt import _kernels
+
+    monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
+    for threads in (1, 3):
+        previous = mvt.set_num_threads(threads)
+        try:
+            for n in range(2, 7):
+                for m in range(1, 6):
+                    se = np.ones((n, m))
+                    for shape in ((7, 9), (8, 3), (13, 2)):
+                        if not usable(se, edge, shape):
+                            continue
+                        im = image(np.uint8, shape, seed=n * 10 + m)
+                        for op, f in (("min", np.min), ("max", np.max)):
+                            np.testing.assert_array_equal(
+                                _imorph(im, se, op, edge, backend),
+                                brute(im, se, f, edge, np.uint8), err_msg=f"{n}x{m} {op}")
+        finally:
+            mvt.set_num_threads(previous)
 
 
 def test_bands_skip_rows_that_are_all_off(monkeypatch):
@@ -607,6 +633,50 @@ def test_ivar_constant_windows_are_exact(backend):
     assert np.isnan(_ivar(im, np.ones((3, 3)), "skew", "border", backend)).all()
     one = _ivar(im, np.ones((1, 1)), "var", "border", backend)
     assert np.isnan(one).all()
+
+
+def _ivar_by_power_sums(im, se, edge, backend):
+    """ivar 'var' by the general path (stats.moments: whole-image power sums, the two-pass
+    fallback for the windows it does not trust): the small-rectangle kernel must give it."""
+    s = parse_se(se, "t")
+    with np.errstate(invalid="ignore"):  # the numpy moments_exact's inf - inf warns
+        count, _, m = stats.moments(np.asarray(im), s, edge, 2, backend, "t", want_mean=False)
+    return m[0] * count / (count - 1)
+
+
+@pytest.mark.parametrize("edge", ["border", "trim", "wrap"])
+def test_ivar_small_rectangles_bit_identical_to_power_sums(backend, edge, monkeypatch, caplog):
+    # ivar 'var' of a rectangle up to 8x8 is one pass of the kernel's var_rect: the same
+    # numbers, bit for bit, as the power sums and fallback of the general path, on any bands
+    # of rows. The images have windows the power sums do not trust (a step of 1e6 beside
+    # noise, a constant region: two passes), NaN and infinities.
+    from mvt import _kernels
+
+    rng = np.random.default_rng(11)
+    step = np.where(np.arange(23)[None, :] < 12, 0.0, 1e6) + rng.standard_normal((19, 23))
+    flat = np.round(rng.standard_normal((19, 23)) * 3) + 100
+    flat[4:12, 5:15] = 7.25
+    odd = rng.standard_normal((19, 23)) * 1e3
+    odd[3, 4], odd[10, 17], odd[15, 2] = np.nan, np.inf, -np.inf
+    ints = rng.integers(0, 255, (19, 23)).astype(np.uint8)
+    monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
+    with caplog.at_level(logging.DEBUG, logger="mvt"):
+        _ivar_by_power_sums(step, np.ones((3, 3)), edge, backend)
+    assert "recomputed with two passes" in caplog.text   # the fallback is exercised
+    for threads in (1, 3):
+        previous = mvt.set_num_threads(threads)
+        try:
+            for im in (step, flat, odd, ints):
+                for shape in ((5, 5), (3, 3), (2, 7), (1, 4), (6, 1), (8, 8)):
+                    se = np.ones(shape)
+                    got = _ivar(im, se, "var", edge, backend)
+                    want = _ivar_by_power_sums(im, se, edge, backend)
+                    assert got.shape == want.shape
+                    same = (got.view(np.int64) == want.view(np.int64)) | (
+                        np.isnan(got) & np.isnan(want))
+                    assert same.all(), (shape, np.argwhere(~same)[:3])
+        finally:
+            mvt.set_num_threads(previous)
 
 
 def test_ivar_integer_input_and_nan_propagation():

@@ -62,12 +62,14 @@ class SE:
 
 
 def _make_se(mask: np.ndarray, origin: tuple[int, int]) -> SE:
-    runs = []
-    for i, row in enumerate(mask):
-        edges = np.flatnonzero(np.diff(np.concatenate(([0], row.astype(np.int8), [0]))))
-        for start, stop in zip(edges[0::2], edges[1::2], strict=True):
-            runs.append((i, int(start), int(stop - start)))
-    runs_a = np.array(runs, dtype=np.int64).reshape(-1, 3)
+    # The runs of every row at once, in raster order (each row starts and ends off, so its
+    # changes alternate start, stop): a loop over the rows cost ~0.08 ms, 15 % of a 2048x2048
+    # uint8 erosion.
+    n, m = mask.shape
+    edged = np.zeros((n, m + 2), np.int8)
+    edged[:, 1:-1] = mask
+    rows, cols = np.nonzero(np.diff(edged, axis=1))
+    runs_a = np.stack([rows[0::2], cols[0::2], cols[1::2] - cols[0::2]], axis=1).astype(np.int64)
     lengths = np.unique(runs_a[:, 2])
     qruns = runs_a.copy()
     qruns[:, 2] = np.searchsorted(lengths, runs_a[:, 2])

@@ -32,6 +32,12 @@ __all__ = ["iclose", "imorph", "iopen"]
 # A rectangle this tall or taller goes down the columns by van Herk (min_cols) rather than by
 # gathering its n rows for every output row (n / 2 passes).
 _TALL = 9
+# A rectangle up to this size (rows and columns, from 2 rows) of a uint8 image goes to
+# min_rect (uint8 only: each dtype exported is compiled again, and float minima keep
+# min_runs' choice between -0.0 and 0.0). Its time per pixel on one thread, measured: 5x5 at
+# 2048x2048 in ~0.17 ns (min_runs: ~0.26 ns).
+_SMALL = 5
+_RECT_NS = 0.17
 # min_runs keeps the reduced rows of the last n padded rows; an element whose ring would be
 # larger than this is done in bands of rows, each band's minimum taken with the ones before.
 _RING_BYTES = 8 << 20
@@ -171,6 +177,14 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
 
     # Each output row depends only on its window's padded rows, so bands of output rows are
     # computed apart, on several threads, with the same result.
+    if se.is_rectangle and 2 <= n <= _SMALL and m <= _SMALL and dt == np.uint8:
+        # down the columns two output rows at a time, then along the rows: a minimum is exact
+        # in any order, so the same result as min_runs in fewer loads (min_rect)
+        out = new_image((hout, wout), dt)
+        run_bands(lambda y0, y1: k.min_rect(work, rowmap[y0:y1 + n - 1], left, right, fills,
+                                            maximum, n, m, out[y0:y1]),
+                  hout, wout, _RECT_NS)
+        return out
     if se.is_rectangle and n >= _TALL:
         # along the rows (the result still reversed for a maximum), then down the columns
         plan, runs, nh = _kernel_runs(np.array([[0, 0, m]], np.int64))

@@ -14,6 +14,10 @@ How it stays both fast and accurate:
    'skew'/'kurt', and every window whose moments are not positive and finite) are recomputed
    exactly with two passes (mean first, then the moments about it) by the kernel's
    ``moments_exact``. A constant window therefore has variance exactly 0.
+4. The variance over a rectangle up to 8x8 (every edge mode but 'none') is all of this in one
+   pass of the kernel's ``var_rect``, on bands of rows: the same sums in the same order, the
+   same test and two-pass fallback, so the same bits, without the image-sized arrays of
+   ``d``, ``d**2``, their sums and the formula (2048x2048 5x5 on one thread: ~95 -> ~35 ms).
 
 References
 ----------
@@ -28,8 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from .._util import as_float, check_image, describe, log
-from ._window import SE, check_edge, out_shape, pad, parse_se, per_plane, valid_padded
+from .._util import as_float, check_image, describe, log, new_image
+from ._window import SE, check_edge, out_shape, pad, pad_maps, parse_se, per_plane, valid_padded
 
 __all__ = ["ivar"]
 
@@ -152,6 +156,38 @@ def moments(plane: np.ndarray, se: SE, edge: str, order: int, backend: str | Non
     return count, mean, m
 
 
+# The kernel's SHORT: windows up to this size are summed directly (var_rect's sums).
+_SHORT = 8
+# var_rect's time per pixel on one thread (5x5, 2048x2048: ~7.5 ns).
+_VAR_RECT_NS = 7.5
+
+
+def _var_rect(plane: np.ndarray, se: SE, edge: str, backend: str | None,
+              func: str) -> np.ndarray:
+    """ivar 'var' of a small rectangle, every edge mode but 'none': the computation of
+    :func:`moments` and ``_ivar`` (the same shift, power sums, test and two-pass fallback, in
+    the same order: bit-identical) in one pass of the kernel's ``var_rect``, on bands of rows
+    (each output row from its own window: the result does not depend on the bands)."""
+    from .._kernels import load, run_bands
+
+    k = load("_morph", backend)
+    hout, wout = out_shape(plane.shape, se, edge, func)
+    x = np.ascontiguousarray(as_float(plane))
+    c = _typical(x)
+    rowmap, left, right = pad_maps(x.shape, se, edge)
+    n, m = se.shape
+    out = new_image((hout, wout), np.float64)
+
+    def band(y0: int, y1: int) -> None:
+        # in each thread: the plain-Python kernel meets inf - inf as NumPy scalars, silently
+        # as the compiled one (its windows go to two passes)
+        with np.errstate(invalid="ignore", over="ignore"):
+            k.var_rect(x, rowmap[y0:y1 + n - 1], left, right, c, _RATIO[2], n, m, out[y0:y1])
+
+    run_bands(band, hout, wout, _VAR_RECT_NS)
+    return out
+
+
 def _ivar(im: Any, se: Any, op: Any, edge: Any = "border", backend: str | None = None
           ) -> np.ndarray:
     func = "ivar"
@@ -166,6 +202,11 @@ def _ivar(im: Any, se: Any, op: Any, edge: Any = "border", backend: str | None =
     order = orders[0]
     edge = check_edge(edge, func)
     log.debug("%s: %d pixels in mask", func, s.total)
+
+    n, m_ = s.shape
+    if order == 2 and s.is_rectangle and n <= _SHORT and m_ <= _SHORT and s.total > 1 \
+            and edge != "none":
+        return per_plane(im, lambda plane: _var_rect(plane, s, edge, backend, func))
 
     def one(plane: np.ndarray) -> np.ndarray:
         count, _, m = moments(plane, s, edge, order, backend, func, want_mean=False)
