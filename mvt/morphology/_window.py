@@ -63,17 +63,21 @@ class SE:
 
 def _make_se(mask: np.ndarray, origin: tuple[int, int]) -> SE:
     # The runs of every row at once, in raster order (each row starts and ends off, so its
-    # changes alternate start, stop): a loop over the rows cost ~0.08 ms, 15 % of a 2048x2048
-    # uint8 erosion.
+    # changes alternate start, stop), without np.diff/np.stack/np.unique's Python wrappers:
+    # parse_se of a 5x5 element took ~85 us, more than 10 % of a 2048x2048 uint8 erosion,
+    # and takes ~30 us.
     n, m = mask.shape
-    edged = np.zeros((n, m + 2), np.int8)
+    edged = np.zeros((n, m + 2), np.bool_)
     edged[:, 1:-1] = mask
-    rows, cols = np.nonzero(np.diff(edged, axis=1))
-    runs_a = np.stack([rows[0::2], cols[0::2], cols[1::2] - cols[0::2]], axis=1).astype(np.int64)
-    lengths = np.unique(runs_a[:, 2])
+    rows, cols = np.nonzero(edged[:, 1:] != edged[:, :-1])
+    runs_a = np.empty((rows.size // 2, 3), np.int64)
+    runs_a[:, 0] = rows[0::2]
+    runs_a[:, 1] = cols[0::2]
+    runs_a[:, 2] = cols[1::2] - cols[0::2]
+    lengths = np.array(sorted(set(runs_a[:, 2].tolist())), np.int64)
     qruns = runs_a.copy()
     qruns[:, 2] = np.searchsorted(lengths, runs_a[:, 2])
-    return SE(np.ascontiguousarray(mask), origin, runs_a, qruns, lengths.astype(np.int64))
+    return SE(np.ascontiguousarray(mask), origin, runs_a, qruns, lengths)
 
 
 def parse_se(se: Any, func: str, name: str = "se") -> SE:
@@ -151,8 +155,8 @@ def pad_maps(shape: tuple[int, int], se: SE,
     right = np.arange(w, w + m - 1 - ox, dtype=np.int64)
 
     def source(i: np.ndarray, size: int) -> np.ndarray:
-        if edge == "border":
-            return np.clip(i, 0, size - 1)
+        if edge == "border":  # not np.clip: its Python wrapper cost ~7 us a call
+            return np.minimum(np.maximum(i, 0), size - 1)
         if edge == "wrap":
             return i % size
         return np.where((i >= 0) & (i < size), i, -1)

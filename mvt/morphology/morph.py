@@ -19,6 +19,7 @@ J. Gil and M. Werman, "Computing 2-D min, median, and max filters", IEEE Trans. 
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from typing import Any
 
@@ -71,6 +72,7 @@ def _from_work(work: np.ndarray, dt: np.dtype) -> np.ndarray:
     return work.astype(dt)
 
 
+@functools.cache
 def _reversal(dt: np.dtype) -> Any:
     """``c`` such that ``c - a`` is an exact order-reversing map of ``dt`` (its own inverse):
     ``-a`` for floats (-0.0 - a keeps signed zeros), ``~a`` for integers."""
@@ -84,10 +86,13 @@ def _reverse_inplace(work: np.ndarray) -> None:
     np.subtract(work.dtype.type(_reversal(work.dtype)), work, out=work)
 
 
+# cached (as _reversal): np.iinfo costs ~2 us, and an erosion asked for it 8 times
+@functools.cache
 def _top(dt: np.dtype) -> Any:
     return np.inf if dt.kind == "f" else np.iinfo(dt).max
 
 
+@functools.cache
 def _bottom(dt: np.dtype) -> Any:
     return -np.inf if dt.kind == "f" else np.iinfo(dt).min
 
