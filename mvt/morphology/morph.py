@@ -6,7 +6,8 @@ decomposed into its horizontal runs; each padded row is reduced once per distinc
 about log3(L) passes for a run of L samples (:func:`_row_plan`), and each output row is then the
 minimum of its runs' reduced rows. Tall rectangles are reduced along the rows that way and down
 the columns by the van Herk/Gil-Werman running minimum (3 comparisons per pixel whatever the
-height).
+height). Small rectangles on uint8 images (up to 5x5) go down the columns first, two output
+rows at a time from the rows their windows share, then along the rows (``min_rect``).
 
 References
 ----------
@@ -36,7 +37,7 @@ _TALL = 9
 # A rectangle up to this size (rows and columns, from 2 rows) of a uint8 image goes to
 # min_rect (uint8 only: each dtype exported is compiled again, and float minima keep
 # min_runs' choice between -0.0 and 0.0). Its time per pixel on one thread, measured: 5x5 at
-# 2048x2048 in ~0.17 ns (min_runs: ~0.26 ns).
+# 2048x2048 in ~0.13-0.17 ns (min_runs: ~0.24 ns).
 _SMALL = 5
 _RECT_NS = 0.17
 # min_runs keeps the reduced rows of the last n padded rows; an element whose ring would be

@@ -17,7 +17,7 @@ How it stays both fast and accurate:
 4. The variance over a rectangle up to 8x8 (every edge mode but 'none') is all of this in one
    pass of the kernel's ``var_rect``, on bands of rows: the same sums in the same order, the
    same test and two-pass fallback, so the same bits, without the image-sized arrays of
-   ``d``, ``d**2``, their sums and the formula (2048x2048 5x5 on one thread: ~95 -> ~35 ms).
+   ``d``, ``d**2``, their sums and the formula (2048x2048 5x5 on one thread: ~95 -> ~27 ms).
 
 References
 ----------
