@@ -142,6 +142,29 @@ def test_window_sums_and_minima_long_windows(ref):
 
 
 @pytest.mark.parametrize("ref", REFERENCES)
+def test_small_rectangle_kernels_match(ref):
+    # min_rect with rows and columns outside the image (-1 in the maps, edge 'none': the
+    # origin's row stands in, the fill is the identity) and an odd number of output rows;
+    # var_rect with 'wrap' maps wider than the image and windows that take two passes.
+    from mvt.morphology._window import pad_maps, parse_se
+
+    rng = np.random.default_rng(8)
+    a = rng.integers(0, 256, (9, 4)).astype(np.uint8)
+    for maximum, fill in ((False, 255), (True, 0)):
+        for n, m in ((4, 5), (2, 1), (3, 3), (5, 2)):
+            rows, lft, rgt = pad_maps(a.shape, parse_se(np.ones((n, m)), "t"), "none")
+            assert (rows < 0).any() and (m < 2 or (lft < 0).any() or (rgt < 0).any())
+            _same("_morph", "min_rect", ref, a, rows, lft, rgt, np.array([fill], np.uint8),
+                  maximum, n, m, np.zeros(a.shape, np.uint8), outs=(8,))
+    b = rng.normal(size=(7, 5))
+    b[:, 3:] += 1e6
+    for n, m in ((5, 5), (8, 8), (2, 3)):
+        rows, lft, rgt = pad_maps(b.shape, parse_se(np.ones((n, m)), "t"), "wrap")
+        _same("_morph", "var_rect", ref, b, rows, lft, rgt, 0.5, 1e4, n, m, np.zeros((7, 5)),
+              outs=(8,))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
 def test_moments_exact_matches(ref):
     rng = np.random.default_rng(7)
     a = rng.normal(size=(10, 12))
