@@ -6,7 +6,8 @@ decomposed into its horizontal runs; each padded row is reduced once per distinc
 about log3(L) passes for a run of L samples (:func:`_row_plan`), and each output row is then the
 minimum of its runs' reduced rows. Tall rectangles are reduced along the rows that way and down
 the columns by the van Herk/Gil-Werman running minimum (3 comparisons per pixel whatever the
-height).
+height). Small rectangles on uint8 images (up to 5x5) go down the columns first, two output
+rows at a time from the rows their windows share, then along the rows (``min_rect``).
 
 References
 ----------
@@ -19,6 +20,7 @@ J. Gil and M. Werman, "Computing 2-D min, median, and max filters", IEEE Trans. 
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from typing import Any
 
@@ -32,6 +34,12 @@ __all__ = ["iclose", "imorph", "iopen"]
 # A rectangle this tall or taller goes down the columns by van Herk (min_cols) rather than by
 # gathering its n rows for every output row (n / 2 passes).
 _TALL = 9
+# A rectangle up to this size (rows and columns, from 2 rows) of a uint8 image goes to
+# min_rect (uint8 only: each dtype exported is compiled again, and float minima keep
+# min_runs' choice between -0.0 and 0.0). Its time per pixel on one thread, measured: 5x5 at
+# 2048x2048 in ~0.13-0.17 ns (min_runs: ~0.24 ns).
+_SMALL = 5
+_RECT_NS = 0.17
 # min_runs keeps the reduced rows of the last n padded rows; an element whose ring would be
 # larger than this is done in bands of rows, each band's minimum taken with the ones before.
 _RING_BYTES = 8 << 20
@@ -65,6 +73,7 @@ def _from_work(work: np.ndarray, dt: np.dtype) -> np.ndarray:
     return work.astype(dt)
 
 
+@functools.cache
 def _reversal(dt: np.dtype) -> Any:
     """``c`` such that ``c - a`` is an exact order-reversing map of ``dt`` (its own inverse):
     ``-a`` for floats (-0.0 - a keeps signed zeros), ``~a`` for integers."""
@@ -78,10 +87,13 @@ def _reverse_inplace(work: np.ndarray) -> None:
     np.subtract(work.dtype.type(_reversal(work.dtype)), work, out=work)
 
 
+# cached (as _reversal): np.iinfo costs ~2 us, and an erosion asked for it 8 times
+@functools.cache
 def _top(dt: np.dtype) -> Any:
     return np.inf if dt.kind == "f" else np.iinfo(dt).max
 
 
+@functools.cache
 def _bottom(dt: np.dtype) -> Any:
     return -np.inf if dt.kind == "f" else np.iinfo(dt).min
 
@@ -171,6 +183,14 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
 
     # Each output row depends only on its window's padded rows, so bands of output rows are
     # computed apart, on several threads, with the same result.
+    if se.is_rectangle and 2 <= n <= _SMALL and m <= _SMALL and dt == np.uint8:
+        # down the columns two output rows at a time, then along the rows: a minimum is exact
+        # in any order, so the same result as min_runs in fewer loads (min_rect)
+        out = new_image((hout, wout), dt)
+        run_bands(lambda y0, y1: k.min_rect(work, rowmap[y0:y1 + n - 1], left, right, fills,
+                                            maximum, n, m, out[y0:y1]),
+                  hout, wout, _RECT_NS)
+        return out
     if se.is_rectangle and n >= _TALL:
         # along the rows (the result still reversed for a maximum), then down the columns
         plan, runs, nh = _kernel_runs(np.array([[0, 0, m]], np.int64))
