@@ -187,7 +187,7 @@ def local_maxima(C, e, lower):
     o0 = max(g - 1, 0)
     o1 = max(g, 0)
     o2 = max(g + 1, 0)
-    flag = np.zeros(w + 1, dtype=np.bool_)
+    flag = np.zeros(w + 1)
     rows = np.zeros(0, dtype=np.int64)
     cols = np.zeros(0, dtype=np.int64)
     count = 0
@@ -196,15 +196,18 @@ def local_maxima(C, e, lower):
         a = max(i - 1, 0)
         b = max(i, 0)
         c = max(i + 1, 0)
-        # the test of a whole row first (vectorised: & rather than and, no branch), then the
-        # few pixels that pass are collected
+        # the test of a whole row first, then the few pixels that pass are collected. The
+        # test vectorises only in this form: & rather than and (no branch), and the flag a
+        # float64 chosen by a conditional expression; stored as a bool, int64 or 1.0 * bool
+        # gcc found no vector form (0.54 ms instead of 1.16 ms at 512x512)
         for x in range(w):
             v = C[b, x + o1]
-            flag[x] = ((v >= lower) & (v > C[a, x + o0]) & (v > C[a, x + o1])
-                       & (v > C[a, x + o2]) & (v > C[b, x + o0]) & (v > C[b, x + o2])
-                       & (v > C[c, x + o0]) & (v > C[c, x + o1]) & (v > C[c, x + o2]))
+            keep = ((v >= lower) & (v > C[a, x + o0]) & (v > C[a, x + o1])
+                    & (v > C[a, x + o2]) & (v > C[b, x + o0]) & (v > C[b, x + o2])
+                    & (v > C[c, x + o0]) & (v > C[c, x + o1]) & (v > C[c, x + o2]))
+            flag[x] = 1.0 if keep else 0.0
         for x in range(w):
-            if flag[x]:
+            if flag[x] != 0.0:
                 if count == cap:
                     cap = 2 * cap + 1024
                     nr = np.zeros(cap, dtype=np.int64)
