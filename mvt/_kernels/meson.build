@@ -38,8 +38,11 @@ kernels = [
 # over AVX2 (an earlier machine with AVX-512): 5x5 median -18 %; imorph uint8 5x5 -13 %,
 # ismooth -11 %, iharris -2 %, imatch's direct sums -31 % in the kernel but about -11 % of
 # the call.
+# issue 27 (feat): _match's AVX2 build, bit-identical, halves zncc_normalise (the FFT path's
+# normalisation, w2=15 search=32: 40 -> 20 us, w2=20 search=60: 130 -> 62 us) and cuts the
+# direct sums (w2=7, search=7) 19.8 -> 13.4 us; compile: +7.5 s of CPU.
 simd_gain = {
-  'avx2': ['_canny', '_morph', '_rank', '_mono'],
+  'avx2': ['_canny', '_morph', '_rank', '_mono', '_match'],
   'avx512': ['_rank'],
 }
 simd_flags = {
