@@ -289,7 +289,9 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
         kern.zncc_search(t, tss, region, s)
     else:
         _zncc_search_fft(kern, t, tss, region, s)
-    k = int(np.argmax(s.T))  # first maximum with dx slowest, as Release 2's loops
+    # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
+    # costs 1.2 us of a 43 us call at w2=7, search=7)
+    k = int(s.T.argmax())
     j, i = divmod(k, ny)
     xm = np.array([xmin + j, ymin + i, s[i, j]], dtype=np.float64)
     return MatchResult(xm, s)
