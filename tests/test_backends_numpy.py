@@ -210,6 +210,25 @@ def test_harris_kernels_match(ref):
 
 
 @pytest.mark.parametrize("ref", REFERENCES)
+@pytest.mark.parametrize("sigma", [0.5, 1.0])
+def test_harris_one_pass_smoothing_matches(ref, sigma):
+    # kgauss of sigma 0.5 and 1 (3 and 5 taps) takes the kernel's one-pass smoothing loops
+    # (_vsmooth, _hsmooth, issue 27); the numpy module adds the taps a pass at a time: the
+    # same sums, bit for bit, also on images narrower or shorter than the kernel, at the ends
+    # of the rows and at the edges of the kernel's bands of 16 rows
+    rng = np.random.default_rng(11)
+    w = int(np.ceil(2 * sigma))
+    g = np.exp(-np.arange(-w, w + 1.0) ** 2 / (2 * sigma**2))
+    g /= g.sum()
+    kc, kr = np.ones(3) / 3, np.array([-1.0, 0.0, 1.0])
+    for shape in ((1, 1, 1), (1, 2, 7), (1, 5, 5), (1, 6, 4), (2, 37, 41), (1, 40, 3)):
+        im = rng.random(shape) * 255
+        for harris in (True, False):
+            _same("_harris", "harris_separable", ref, im, kc, kr, g, 0.04, harris,
+                  *(np.zeros(shape[1:]) for _ in range(4)), outs=(6, 7, 8, 9))
+
+
+@pytest.mark.parametrize("ref", REFERENCES)
 def test_match_kernels_match(ref):
     rng = np.random.default_rng(11)
     t = rng.random((5, 7))

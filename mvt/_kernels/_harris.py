@@ -72,9 +72,12 @@ def harris_separable(im, kc, kr, g, k, harris, C, a, b, c):
     planes; the same numbers, up to rounding order, as
     :func:`conv_cols`, :func:`conv_rows` and :func:`strength` applied in turn. The image is
     processed in bands of rows so that the intermediates stay in the cache; each band
-    recomputes the few products rows its smoothing needs above and below it. All the work is
-    whole-row array expressions (contiguous, vectorisable); zero taps are skipped and the others
-    taken two per pass down the columns, so that each row is read and written fewer times.
+    recomputes the few products rows its smoothing needs above and below it. The work is
+    whole-row array expressions; zero taps are skipped and the others taken two per pass down
+    the columns, so that each row is read and written fewer times. The smoothing of the usual
+    sigma (0.5 or 1: 3 or 5 taps, :func:`_fused`) is one scalar loop per row and direction
+    (:func:`_vsmooth`, :func:`_hsmooth`), the same sums in the same order: 512x512, 4.4 -> 3.3
+    ms (issue 27).
     """
     P = im.shape[0]
     n = im.shape[1]
@@ -94,6 +97,7 @@ def harris_separable(im, kc, kr, g, k, harris, C, a, b, c):
     va = np.zeros(m)
     vb = np.zeros(m)
     vx = np.zeros(m)
+    fused = _fused(g, cg)
     for r0 in range(0, n, band):
         r1 = min(r0 + band, n)
         p0 = max(r0 - cg, 0)
@@ -111,12 +115,23 @@ def harris_separable(im, kc, kr, g, k, harris, C, a, b, c):
                 B[i - p0] += iy * iy
                 X[i - p0] += ix * iy
         for i in range(r0, r1):
-            _vconv(A, i - p0, g, cg, p1 - p0, va)
-            _vconv(B, i - p0, g, cg, p1 - p0, vb)
-            _vconv(X, i - p0, g, cg, p1 - p0, vx)
-            _hconv(va, g, cg, m, a[i])
-            _hconv(vb, g, cg, m, b[i])
-            _hconv(vx, g, cg, m, c[i])
+            ii = i - p0
+            if fused and ii - cg >= 0 and ii + cg < p1 - p0:
+                _vsmooth(A, ii, g, cg, va)
+                _vsmooth(B, ii, g, cg, vb)
+                _vsmooth(X, ii, g, cg, vx)
+            else:
+                _vconv(A, ii, g, cg, p1 - p0, va)
+                _vconv(B, ii, g, cg, p1 - p0, vb)
+                _vconv(X, ii, g, cg, p1 - p0, vx)
+            if fused:
+                _hsmooth(va, g, cg, m, a, i)
+                _hsmooth(vb, g, cg, m, b, i)
+                _hsmooth(vx, g, cg, m, c, i)
+            else:
+                _hconv(va, g, cg, m, a[i])
+                _hconv(vb, g, cg, m, b[i])
+                _hconv(vx, g, cg, m, c[i])
             ai = a[i]
             bi = b[i]
             ci = c[i]
@@ -154,6 +169,75 @@ def _hconv(v, k, c, m, out):
         hi = min(m, m - off)
         if lo < hi and k[j] != 0.0:
             out[lo:hi] += k[j] * v[lo + off:hi + off]
+
+
+def _fused(k, c):
+    """Whether the smoothing taps ``k`` (centre ``c``) take :func:`_vsmooth` and
+    :func:`_hsmooth`: 3 or 5 taps, none zero (kgauss of sigma 0.5 or 1)."""
+    L = k.shape[0]
+    if L != 2 * c + 1 or (L != 3 and L != 5):
+        return False
+    for j in range(L):
+        if k[j] == 0.0:
+            return False
+    return True
+
+
+def _vsmooth(img, i, k, c, out):
+    """:func:`_vconv` of the band's products for a row ``i`` whose taps (:func:`_fused`) all
+    fall inside the band, in one pass: the same sums in the same order (taps two at a time,
+    from zero)."""
+    m = out.shape[0]
+    k0 = k[0]
+    k1 = k[1]
+    k2 = k[2]
+    r0 = max(i + c, 0)     # tap j reads row i + c - j
+    r1 = max(r0 - 1, 0)
+    r2 = max(r0 - 2, 0)
+    if c == 1:
+        for x in range(m):
+            out[x] = (0.0 + (k0 * img[r0, x] + k1 * img[r1, x])) + k2 * img[r2, x]
+    else:
+        k3 = k[3]
+        k4 = k[4]
+        r3 = max(r0 - 3, 0)
+        r4 = max(r0 - 4, 0)
+        for x in range(m):
+            out[x] = (((0.0 + (k0 * img[r0, x] + k1 * img[r1, x]))
+                       + (k2 * img[r2, x] + k3 * img[r3, x])) + k4 * img[r4, x])
+
+
+def _hsmooth(v, k, c, m, out, i):
+    """``out[i] =`` :func:`_hconv` of ``v`` for the taps :func:`_fused` accepts, with the
+    same sums in the same order (taps added one at a time from zero): the columns whose taps
+    all fall inside the row in one pass rather than one pass per tap (the passes are bound by
+    their loads and stores: 5 taps over a 512 row, 2.2 ns a pixel in 5 passes, 0.9 in one),
+    the ``c`` columns at each end one at a time."""
+    y = max(i, 0)
+    L = k.shape[0]
+    lo = min(c, m)
+    hi = max(m - c, lo)
+    for e in range(lo + m - hi):
+        q = e if e < lo else hi + e - lo
+        s = 0.0
+        for j in range(L):
+            src = q + c - j
+            if 0 <= src < m:
+                s += k[j] * v[src]
+        out[y, q] = s
+    n = hi - lo
+    k0 = k[0]
+    k1 = k[1]
+    k2 = k[2]
+    if c == 1:
+        for x in range(n):
+            out[y, x + 1] = ((0.0 + k0 * v[x + 2]) + k1 * v[x + 1]) + k2 * v[x]
+    else:
+        k3 = k[3]
+        k4 = k[4]
+        for x in range(n):
+            out[y, x + 2] = ((((0.0 + k0 * v[x + 4]) + k1 * v[x + 3]) + k2 * v[x + 2])
+                             + k3 * v[x + 1]) + k4 * v[x]
 
 
 def strength(a, b, c, k, harris):
