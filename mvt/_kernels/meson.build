@@ -40,9 +40,11 @@ kernels = [
 # the call.
 # issue 27 (feat): _match's AVX2 build, bit-identical, halves zncc_normalise (the FFT path's
 # normalisation, w2=15 search=32: 40 -> 20 us, w2=20 search=60: 130 -> 62 us) and cuts the
-# direct sums (w2=7, search=7) 19.8 -> 13.4 us; compile: +7.5 s of CPU.
+# direct sums (w2=7, search=7) 19.8 -> 13.4 us; compile: +7.5 s of CPU. _harris, now that its
+# smoothing is scalar loops (_vsmooth, _hsmooth): iharris 512 4.49 -> 3.49 ms, 2048 93.6 ->
+# 73.0 ms (-22 %), bit-identical; compile: about +20 s of CPU.
 simd_gain = {
-  'avx2': ['_canny', '_morph', '_rank', '_mono', '_match'],
+  'avx2': ['_canny', '_morph', '_rank', '_mono', '_match', '_harris'],
   'avx512': ['_rank'],
 }
 simd_flags = {
