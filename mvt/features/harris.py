@@ -298,8 +298,12 @@ def _select(kern: Any, C: np.ndarray, ix2: np.ndarray, iy2: np.ndarray, ixy: np.
     keep: list[np.ndarray] = []
     for ti in range(T):
         for tj in range(T):
-            m = (ys >= rows[ti]) & (ys < rows[ti + 1]) & (xs >= cols[tj]) & (xs < cols[tj + 1])
-            tx, ty, tc = xs[m], ys[m], cs[m]
+            if T == 1:   # every candidate: no masks (45 us of a 3.3 ms call at 512x512)
+                tx, ty, tc = xs, ys, cs
+            else:
+                m = ((ys >= rows[ti]) & (ys < rows[ti + 1]) & (xs >= cols[tj])
+                     & (xs < cols[tj + 1]))
+                tx, ty, tc = xs[m], ys[m], cs[m]
             found = tx.size
             # Release 2 walks the candidates strongest first and stops at the first weaker
             # than cMinThresh times the strongest: only those above are ordered (a few % of
