@@ -40,8 +40,13 @@ kernels = [
 # the call. yuv2rgb2 1024x1024 4:2:0 uint8 (_colour.yuv_rgb8, integer arithmetic): 4.0 -> 1.6 ms.
 # _sepconv once its loops read rows through 1-D views (so that they vectorise at all), sepconv
 # 2048x2048 9x9 baseline -> AVX2: uint8 20.9 -> 17.0 ms (-19 %), float64 21.5 -> 14.4 (-33 %).
+# issue 27 (feat): _match's AVX2 build, bit-identical, halves zncc_normalise (the FFT path's
+# normalisation, w2=15 search=32: 40 -> 20 us, w2=20 search=60: 130 -> 62 us) and cuts the
+# direct sums (w2=7, search=7) 19.8 -> 13.4 us; compile: +7.5 s of CPU. _harris, now that its
+# smoothing is scalar loops (_vsmooth, _hsmooth): iharris 512 4.49 -> 3.49 ms, 2048 93.6 ->
+# 73.0 ms (-22 %), bit-identical; compile: about +20 s of CPU.
 simd_gain = {
-  'avx2': ['_canny', '_morph', '_rank', '_mono', '_colour', '_sepconv'],
+  'avx2': ['_canny', '_morph', '_rank', '_mono', '_colour', '_sepconv', '_match', '_harris'],
   'avx512': ['_rank'],
 }
 simd_flags = {
