@@ -26,6 +26,7 @@ import pytest
 
 import mvt
 from mvt._kernels import _compiled, load
+from mvt.filters._conv import sepconv_band
 
 ROOT = Path(__file__).resolve().parents[1]
 # the kernels meson builds (mvt/_kernels/meson.build's list)
@@ -415,7 +416,7 @@ def test_inner_bands_do_not_change_the_result(name, monkeypatch):
         monkeypatch.setattr(module, "_BAND_BYTES", band_bytes)
         out = np.zeros(im.shape)
         if name == "_sepconv":
-            module.sepconv(im, g, g[:5], 1, 1, 0, out)
+            sepconv_band(module, im, g, g[:5], 1, 1, 0, out)
             results.append((out, None))
         else:
             s = np.array([0.1, 0.2, 0.4, 0.2, 0.1])
@@ -426,7 +427,7 @@ def test_inner_bands_do_not_change_the_result(name, monkeypatch):
     if "pythran" in REFERENCES:
         out = np.zeros(im.shape)
         if name == "_sepconv":
-            load(name, "pythran").sepconv(im, g, g[:5], 1, 1, 0, out)
+            sepconv_band(load(name, "pythran"), im, g, g[:5], 1, 1, 0, out)
         else:
             load(name, "pythran").edges(im, np.array([0.1, 0.2, 0.4, 0.2, 0.1]), d, 0, 45, out)
         np.testing.assert_array_equal(out, results[0][0])

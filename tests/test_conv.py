@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.signal import convolve2d
 
-from mvt.filters._conv import conv2, conv2_separable
+from mvt.filters._conv import conv2, conv2_separable, sepconv_band
 
 
 def test_matlab_even_kernel_example():
@@ -63,7 +63,7 @@ def test_sepconv_kernel_matches_matlab_crop(backend, shape, klens):
         out = np.zeros((-(-shape[0] // step), -(-shape[1] // step)))
         edges = np.linspace(0, out.shape[0], nbands + 1).astype(int)
         for y0, y1 in zip(edges[:-1], edges[1:], strict=True):
-            kern.sepconv(im, kc, kr, replicate, step, int(y0), out[y0:y1])
+            sepconv_band(kern, im, kc, kr, replicate, step, int(y0), out[y0:y1])
         return out
 
     for step in (1, 2, 3):

@@ -14,6 +14,7 @@ from scipy.signal import convolve2d
 
 import mvt
 import mvt.data
+from mvt.filters._conv import sepconv_band
 
 SOBEL_X = np.array([[-1.0, 0, 1], [-2, 0, 2], [-1, 0, 1]])  # the manual's kernel (correlation)
 
@@ -226,6 +227,35 @@ def test_ipyramid_of_any_dtype_equals_that_of_its_float64_copy(camera, dtype):
         np.testing.assert_array_equal(a, b)
 
 
+def test_sepconv_uint8_ring_is_the_float64_path(backend):
+    # a uint8 image reaches sepconv with a ring of float64 rows, each image row converted once
+    # when it enters the column window; the float64 image is read directly: the same sums, to
+    # the bit, for every kernel length (odd, even, longer than the image), step, edge mode and
+    # band of output rows (a band starts with an empty ring)
+    from mvt._kernels import load
+
+    kernel = load("_sepconv", backend)
+    rng = np.random.default_rng(8)
+    for h, w in [(1, 1), (2, 9), (7, 5), (23, 17)]:
+        im = rng.integers(0, 256, (h, w)).astype(np.uint8)
+        for nc in (1, 2, 5, 9, 13):
+            kcol, krow = rng.standard_normal(nc), rng.standard_normal(max(nc - 2, 1))
+            for step in (1, 2, 3):
+                for replicate in (0, 1):
+                    ho, wo = -(-h // step), -(-w // step)
+                    ref = np.zeros((ho, wo))
+                    sepconv_band(kernel, im.astype(np.float64), kcol, krow, replicate, step,
+                                 0, ref)
+                    for cut in sorted({0, 1, ho // 2, ho - 1}):
+                        got = np.zeros((ho, wo))
+                        sepconv_band(kernel, im, kcol, krow, replicate, step, 0, got[:cut])
+                        sepconv_band(kernel, im, kcol, krow, replicate, step, cut, got[cut:])
+                        np.testing.assert_array_equal(got, ref, err_msg=f"{h}x{w} {nc} {step}")
+    # and ismooth of a uint8 image is ismooth of the same values as float64
+    im = rng.integers(0, 256, (40, 31)).astype(np.uint8)
+    np.testing.assert_array_equal(mvt.ismooth(im, 2), mvt.ismooth(im.astype(np.float64), 2))
+
+
 def test_pyramid5_is_sepconv_bit_for_bit(backend):
     # ipyramid's five-tap levels (sigma = 1) use _sepconv.pyramid5 for the rows whose source
     # rows are all inside the image: the same sums as sepconv, to the bit, for both dtypes
@@ -242,7 +272,7 @@ def test_pyramid5_is_sepconv_bit_for_bit(backend):
                    * -1.0):
             ho, wo = (h + 1) // 2, (w + 1) // 2
             ref = np.zeros((ho, wo))
-            kernel.sepconv(im, g, g, 0, 2, 0, ref)
+            sepconv_band(kernel, im, g, g, 0, 2, 0, ref)
             hi = (h - 3) // 2 + 1         # rows 1 .. hi - 1 have all five source rows
             for a, b in [(1, hi), (1, max(hi - 1, 1)), (min(2, hi), hi)]:
                 if a >= b:

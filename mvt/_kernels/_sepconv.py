@@ -12,7 +12,8 @@ value is 0 (``replicate == 0``) or the nearest border pixel (``replicate != 0``)
 columns ``0, step, 2 step, ...`` are computed (decimation for ipyramid/ishrink).
 
 ``out`` holds the output rows from ``yo0`` on (a band of the whole result: the wrappers run
-bands on several threads). The wrapper passes a C-contiguous 2-D image with H, W >= 1, 1-D
+bands on several threads). The wrapper (``mvt.filters._conv.sepconv_band``) passes a
+C-contiguous 2-D image (float64, or uint8 with a ring of float64 rows) with H, W >= 1, 1-D
 kernels of length >= 1, step >= 1, ``yo0 >= 0`` and ``out``, zeros of shape ``(n, ceil(W /
 step))`` with ``yo0 + n <= ceil(H / step)``, allocated by NumPy, which puts a large array on
 huge pages (one allocated here faults every 4 KiB: a fresh 2048x2048 float64 array costs ~14 ms
@@ -22,10 +23,18 @@ against ~5.5 ms).
 import numpy as np
 
 
-#pythran export sepconv(float64[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
-#pythran export sepconv(uint8[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
-def sepconv(im, kcol, krow, replicate, step, yo0, out):
-    h, w = im.shape
+#pythran export sepconv(uint8[:,:] order(C), float64[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
+def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
+    """The image is ``rows`` (float64, H x W) when ``im8`` has no rows; otherwise it is the
+    uint8 image ``im8`` and ``rows`` a ring of at least ``len(kcol)`` rows of W samples, into
+    which each image row is converted to float64 once, where it first enters a column window
+    (image row ``r`` in ring row ``r % len(rows)``). The taps then read float64 rows either
+    way, so the sums are the same as converting each sample at each tap, to the bit; a 2048 x
+    2048 uint8 ismooth(sigma=2) took 14.0 -> 10.2 ms (one thread, AVX2). One function for
+    both: a second instantiation costs as much compile time as the first."""
+    w = rows.shape[1]
+    h = im8.shape[0] if im8.shape[0] > 0 else rows.shape[0]
+    nring = rows.shape[0]
     nc = kcol.shape[0]
     nr = krow.shape[0]
     rc = nc // 2
@@ -36,10 +45,21 @@ def sepconv(im, kcol, krow, replicate, step, yo0, out):
     pl = max(nr - 1 - rr, 0)
     buf = np.zeros(w + nr - 1)
     col = buf[pl:pl + w]   # a view: indexed buf[pl + x], the loops were not vectorised
+    last = -1   # the last image row converted into the ring
     for yo in range(ho):
         y = (yo0 + yo) * step
         for x in range(w):
             buf[pl + x] = 0.0
+        if im8.shape[0] > 0:
+            top = min(y + rc, h - 1)
+            # r % nring written out: pythran 0.19 turns `r % n` of a loop variable into a
+            # counter that assumes the loop starts at 0, which this one does not
+            for r in range(max(last + 1, y + rc - nc + 1, 0), top + 1):
+                dst = rows[max(r - nring * (r // nring), 0)]
+                src = im8[max(r, 0)]
+                for x in range(w):
+                    dst[x] = float(src[x])
+            last = max(last, top)
         # Three taps per pass over the row where their rows are all inside the image (or
         # replicated), so that buf is loaded and stored a third as often; the sums are made in
         # the same order as one tap at a time.
@@ -50,14 +70,13 @@ def sepconv(im, kcol, krow, replicate, step, yo0, out):
                 r1 = min(max(y0 - 1, 0), h - 1)
                 r2 = min(max(y0 - 2, 0), h - 1)
                 k0, k1, k2 = kcol[t0], kcol[t0 + 1], kcol[t0 + 2]
-                # 1-D row views: indexed im[r0, x] (and out[yo, xo] below), gcc found
+                # 1-D row views: indexed rows[r0, x] (and out[yo, xo] below), gcc found
                 # "control flow in loop" and did not vectorise
-                a0 = im[r0]
-                a1 = im[r1]
-                a2 = im[r2]
-                for x in range(w):   # float(): float32 pixels are weighted in double precision
-                    col[x] = (((col[x] + k0 * float(a0[x])) + k1 * float(a1[x]))
-                              + k2 * float(a2[x]))
+                a0 = rows[max(r0 - nring * (r0 // nring), 0)]
+                a1 = rows[max(r1 - nring * (r1 // nring), 0)]
+                a2 = rows[max(r2 - nring * (r2 // nring), 0)]
+                for x in range(w):
+                    col[x] = (((col[x] + k0 * a0[x]) + k1 * a1[x]) + k2 * a2[x])
                 continue
             for t in range(t0, min(t0 + 3, nc)):
                 yy = y + rc - t
@@ -65,10 +84,10 @@ def sepconv(im, kcol, krow, replicate, step, yo0, out):
                     if replicate == 0:
                         continue
                     yy = 0 if yy < 0 else h - 1
-                a0 = im[max(yy, 0)]
+                a0 = rows[max(yy - nring * (yy // nring), 0)]
                 k = kcol[t]
                 for x in range(w):
-                    col[x] += k * float(a0[x])
+                    col[x] += k * a0[x]
         if replicate != 0:
             for x in range(pl):
                 buf[x] = buf[pl]

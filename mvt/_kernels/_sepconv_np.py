@@ -19,10 +19,12 @@ __all__ = ["pyramid5", "sepconv"]
 _BAND_BYTES = 1 << 18
 
 
-def sepconv(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, step: int,
-            yo0: int, out: np.ndarray) -> None:
+def sepconv(im8: np.ndarray, rows: np.ndarray, kcol: np.ndarray, krow: np.ndarray,
+            replicate: int, step: int, yo0: int, out: np.ndarray) -> None:
     """``out`` += output rows ``yo0 ..`` of the (decimated) convolution, as
-    ``_sepconv.sepconv``: zeros (``replicate == 0``) or the border (``!= 0``) outside."""
+    ``_sepconv.sepconv``: zeros (``replicate == 0``) or the border (``!= 0``) outside. The
+    image is ``im8`` if it has rows, else ``rows`` (the kernel's ring is not needed here)."""
+    im = im8 if im8.shape[0] > 0 else rows
     rows = max(8, _BAND_BYTES // (8 * (im.shape[1] + krow.shape[0])))
     for b0 in range(0, out.shape[0], rows):
         _band(im, kcol, krow, replicate, step, yo0 + b0, out[b0:b0 + rows])

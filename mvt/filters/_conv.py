@@ -9,6 +9,8 @@ its default origin crops exactly as MATLAB does, for odd and even sizes alike (t
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from scipy import ndimage
 
@@ -75,13 +77,29 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
     def one(plane: np.ndarray) -> np.ndarray:
         plane = np.ascontiguousarray(plane)
         out = new_image((-(-plane.shape[0] // step), -(-plane.shape[1] // step)), zero=True)
-        run_bands(lambda y0, y1: kernel.sepconv(plane, kcol, krow, flag, step, y0, out[y0:y1]),
+        run_bands(lambda y0, y1: sepconv_band(kernel, plane, kcol, krow, flag, step, y0,
+                                              out[y0:y1]),
                   *out.shape, sepconv_cost(kcol.size, krow.size, step))
         return out
 
     if im.ndim == 2:
         return one(im)
     return np.stack([one(im[..., p]) for p in range(im.shape[2])], axis=2)
+
+
+_NO_UINT8 = np.zeros((0, 1), np.uint8)
+
+
+def sepconv_band(kernel: Any, plane: np.ndarray, kcol: np.ndarray, krow: np.ndarray,
+                 replicate: int, step: int, y0: int, out: np.ndarray) -> None:
+    """``kernel.sepconv`` of a uint8 or float64 plane into the output rows ``out`` from
+    ``y0`` on: a uint8 plane goes with a ring of ``len(kcol)`` float64 rows of its own (one
+    per call, so per thread), a float64 one as the rows themselves."""
+    if plane.dtype == np.uint8:
+        kernel.sepconv(plane, np.empty((kcol.size, plane.shape[1])), kcol, krow, replicate,
+                       step, y0, out)
+    else:
+        kernel.sepconv(_NO_UINT8, plane, kcol, krow, replicate, step, y0, out)
 
 
 def conv2_separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray) -> np.ndarray:

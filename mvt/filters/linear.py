@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .._util import as_array, check_image, check_int, check_real, describe, new_image
-from ._conv import conv2, kernel_input, separable, sepconv_cost
+from ._conv import conv2, kernel_input, separable, sepconv_band, sepconv_cost
 
 __all__ = ["SobelGradients", "ilaplace", "ipyramid", "ishrink", "ismooth", "isobel"]
 
@@ -357,13 +357,13 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
         # source rows are all inside the image go to pyramid5 (the same sums, a third faster)
         a, b = max(y0, 1), min(y1, (p.shape[0] - 3) // 2 + 1)
         if g.size != 5 or a >= b:
-            kernel.sepconv(p, g, g, 0, 2, y0, q[y0:y1])
+            sepconv_band(kernel, p, g, g, 0, 2, y0, q[y0:y1])
             return
         if y0 < a:
-            kernel.sepconv(p, g, g, 0, 2, y0, q[y0:a])
+            sepconv_band(kernel, p, g, g, 0, 2, y0, q[y0:a])
         kernel.pyramid5(p, g, a, b, q[a:b])
         if b < y1:
-            kernel.sepconv(p, g, g, 0, 2, b, q[b:y1])
+            sepconv_band(kernel, p, g, g, 0, 2, b, q[b:y1])
 
     def levels(plane: np.ndarray) -> list[np.ndarray]:
         # the kernel called directly: the small levels cost little more than their call
