@@ -155,13 +155,13 @@ def test_small_rectangle_kernels_match(ref):
         for n, m in ((4, 5), (2, 1), (3, 3), (5, 2)):
             rows, lft, rgt = pad_maps(a.shape, parse_se(np.ones((n, m)), "t"), "none")
             assert (rows < 0).any() and (m < 2 or (lft < 0).any() or (rgt < 0).any())
-            _same("_morph", "min_rect", ref, a, rows, lft, rgt, np.array([fill], np.uint8),
+            _same("_rect", "min_rect", ref, a, rows, lft, rgt, np.array([fill], np.uint8),
                   maximum, n, m, np.zeros(a.shape, np.uint8), outs=(8,))
     b = rng.normal(size=(7, 5))
     b[:, 3:] += 1e6
     for n, m in ((5, 5), (8, 8), (2, 3)):
         rows, lft, rgt = pad_maps(b.shape, parse_se(np.ones((n, m)), "t"), "wrap")
-        _same("_morph", "var_rect", ref, b, rows, lft, rgt, 0.5, 1e4, n, m, np.zeros((7, 5)),
+        _same("_rect", "var_rect", ref, b, rows, lft, rgt, 0.5, 1e4, n, m, np.zeros((7, 5)),
               outs=(8,))
 
 

@@ -8,6 +8,7 @@ kernels = [
   '_canny',
   '_morph',
   '_rank',
+  '_rect',
   '_sepconv',
   '_regions',
   '_match',
@@ -46,7 +47,8 @@ kernels = [
 # smoothing is scalar loops (_vsmooth, _hsmooth): iharris 512 4.49 -> 3.49 ms, 2048 93.6 ->
 # 73.0 ms (-22 %), bit-identical; compile: about +20 s of CPU.
 simd_gain = {
-  'avx2': ['_canny', '_morph', '_rank', '_mono', '_colour', '_sepconv', '_match', '_harris'],
+  'avx2': ['_canny', '_morph', '_rank', '_rect', '_mono', '_colour', '_sepconv', '_match',
+           '_harris'],
   'avx512': ['_rank'],
 }
 simd_flags = {
@@ -87,7 +89,7 @@ py.install_sources(['__init__.py'], subdir: 'mvt/_kernels')
 # NumPy/SciPy form of each kernel NAME.py, installed whether or not pythran is used.
 py.install_sources(['_canny_np.py', '_colour_np.py', '_harris_np.py', '_hough_np.py', '_kmeans_np.py',
                     '_label_np.py', '_laplace_np.py', '_match_np.py', '_moments_np.py',
-                    '_mono_np.py', '_morph_np.py', '_pnm_np.py', '_rank_np.py',
+                    '_mono_np.py', '_morph_np.py', '_pnm_np.py', '_rank_np.py', '_rect_np.py',
                     '_regions_np.py', '_sepconv_np.py', '_sobel_np.py'],
                    subdir: 'mvt/_kernels')
 foreach k : kernels

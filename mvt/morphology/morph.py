@@ -7,7 +7,8 @@ about log3(L) passes for a run of L samples (:func:`_row_plan`), and each output
 minimum of its runs' reduced rows. Tall rectangles are reduced along the rows that way and down
 the columns by the van Herk/Gil-Werman running minimum (3 comparisons per pixel whatever the
 height). Small rectangles on uint8 images (up to 5x5) go down the columns first, two output
-rows at a time from the rows their windows share, then along the rows (``min_rect``).
+rows at a time from the rows their windows share, then along the rows
+(``mvt._kernels._rect.min_rect``).
 
 References
 ----------
@@ -187,8 +188,9 @@ def _min_plane(work: np.ndarray, se: SE, edge: str, backend: str | None, func: s
         # down the columns two output rows at a time, then along the rows: a minimum is exact
         # in any order, so the same result as min_runs in fewer loads (min_rect)
         out = new_image((hout, wout), dt)
-        run_bands(lambda y0, y1: k.min_rect(work, rowmap[y0:y1 + n - 1], left, right, fills,
-                                            maximum, n, m, out[y0:y1]),
+        rect = load("_rect", backend)
+        run_bands(lambda y0, y1: rect.min_rect(work, rowmap[y0:y1 + n - 1], left, right,
+                                               fills, maximum, n, m, out[y0:y1]),
                   hout, wout, _RECT_NS)
         return out
     if se.is_rectangle and n >= _TALL:

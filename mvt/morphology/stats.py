@@ -15,7 +15,7 @@ How it stays both fast and accurate:
    exactly with two passes (mean first, then the moments about it) by the kernel's
    ``moments_exact``. A constant window therefore has variance exactly 0.
 4. The variance over a rectangle up to 8x8 (every edge mode but 'none') is all of this in one
-   pass of the kernel's ``var_rect``, on bands of rows: the same sums in the same order, the
+   pass of ``mvt._kernels._rect.var_rect``, on bands of rows: the same sums in the same order, the
    same test and two-pass fallback, so the same bits, without the image-sized arrays of
    ``d``, ``d**2``, their sums and the formula (2048x2048 5x5 on one thread: ~95 -> ~27 ms).
 
@@ -170,7 +170,7 @@ def _var_rect(plane: np.ndarray, se: SE, edge: str, backend: str | None,
     (each output row from its own window: the result does not depend on the bands)."""
     from .._kernels import load, run_bands
 
-    k = load("_morph", backend)
+    k = load("_rect", backend)
     hout, wout = out_shape(plane.shape, se, edge, func)
     x = np.ascontiguousarray(as_float(plane))
     c = _typical(x)

@@ -15,7 +15,8 @@ import mvt
 from mvt import _kernels
 
 KERNELS = ["_pnm", "_canny", "_sepconv", "_mono", "_sobel", "_laplace", "_hough", "_harris",
-           "_kmeans", "_match", "_morph", "_rank", "_colour", "_label", "_regions", "_moments"]
+           "_kmeans", "_match", "_morph", "_rank", "_rect", "_colour", "_label", "_regions",
+           "_moments"]
 
 
 def test_every_kernel_is_compiled():
