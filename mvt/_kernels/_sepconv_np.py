@@ -71,4 +71,4 @@ def pyramid5(im: np.ndarray, k: np.ndarray, yo0: int, yo1: int, out: np.ndarray)
     """``_sepconv.pyramid5``: output rows ``yo0:yo1`` of ``sepconv(im, k, k, 0, 2, ...)`` for a
     five-tap ``k``, into ``out`` (zeros, the rows from ``yo0`` on); the compiled kernel makes
     the same sums in the same order, so this is sepconv itself."""
-    sepconv(im, k, k, 0, 2, yo0, out[:yo1 - yo0])
+    sepconv(im, im[:0], k, k, 0, 2, yo0, out[:yo1 - yo0])

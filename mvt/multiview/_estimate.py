@@ -268,6 +268,21 @@ def apply_batch(T: np.ndarray, p: np.ndarray) -> np.ndarray:
 _OTHER = np.array([[j for j in range(9) if j != k] for k in range(9)])
 
 
+def solve_conditioned_batch(pa: np.ndarray, pb: np.ndarray,
+                            design: Callable[[np.ndarray, np.ndarray], np.ndarray], how: str
+                            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Each of a stack of minimal samples (B, k, 2) conditioned (both point sets by one
+    stacked call: half the NumPy calls), its design matrix ``design(qa, qb)`` solved by
+    :func:`solve_batch`: ``(Ta, Tb, solutions, ok)``, the conditionings (B, 3, 3) of the
+    two sets, the solutions (B, 9) and the (B,) mask."""
+    both = np.concatenate([pa, pb])
+    T = normaliser_batch(both)
+    q = apply_batch(T, both)
+    B = len(pa)
+    x, ok = solve_batch(design(q[:B], q[B:]), how)
+    return T[:B], T[B:], x, ok
+
+
 def solve_batch(A: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
     """:func:`solve` of each of a stack of design matrices (B, m, 9), m <= 9 (minimal samples):
     the solutions (B, 9) and a (B,) mask, False where :func:`solve` would raise.

@@ -12,21 +12,19 @@ import numpy as np
 from .._util import check_points, describe, log
 from ..cameras.transforms import rotation_from_vector
 from ._estimate import (
-    apply_batch,
     check_how,
     check_pair,
     conditioned,
     conditioning,
     fit_each,
     normaliser,
-    normaliser_batch,
     ransac,
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
     similarity,
     solve,
-    solve_batch,
+    solve_conditioned_batch,
     svd,
 )
 from .homography import RansacResult, check_matrix33
@@ -78,12 +76,7 @@ def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
     """:func:`_fit` of each of a stack of minimal samples (B, 8, 2), with the bits of
     :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
-    both = np.concatenate([pa, pb])  # conditioned together: half the NumPy calls
-    T = normaliser_batch(both)
-    q = apply_batch(T, both)
-    B = len(pa)
-    Ta, Tb = T[:B], T[B:]
-    f, ok = solve_batch(_design_batch(q[:B], q[B:]), how)
+    Ta, Tb, f, ok = solve_conditioned_batch(pa, pb, _design_batch, how)
     U, s, Vt = svd(f.reshape(-1, 3, 3))
     D = np.zeros((len(f), 3, 3))
     D[:, 0, 0], D[:, 1, 1] = s[:, 0], s[:, 1]

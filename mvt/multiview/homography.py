@@ -10,21 +10,19 @@ import numpy as np
 from .._records import RecordArray
 from .._util import check_array, check_points, describe
 from ._estimate import (
-    apply_batch,
     check_how,
     check_pair,
     conditioned,
     conditioning,
     fit_each,
     inv,
-    normaliser_batch,
     ransac,
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
     similarity,
     solve,
-    solve_batch,
+    solve_conditioned_batch,
 )
 
 __all__ = ["RansacResult", "homography", "homtrans", "invhomog", "check_matrix33"]
@@ -93,12 +91,7 @@ def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
     """:func:`_fit` of each of a stack of minimal samples (B, 4, 2), with the bits of
     :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
-    both = np.concatenate([pa, pb])  # conditioned together: half the NumPy calls
-    T = normaliser_batch(both)
-    q = apply_batch(T, both)
-    B = len(pa)
-    Ta, Tb = T[:B], T[B:]
-    h, ok = solve_batch(_design_batch(q[:B], q[B:]), how)
+    Ta, Tb, h, ok = solve_conditioned_batch(pa, pb, _design_batch, how)
     H = inv(Tb) @ h.reshape(-1, 3, 3) @ Ta
     return scale_unit33_batch(H), ok
 
