@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import gc
 import re
 import time
+from collections.abc import Callable, Mapping
 from functools import cache
+from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["bench", "bench_rounds", "to_float64"]
+__all__ = ["alternate", "bench", "bench_rounds", "to_float64"]
 
 _DTYPES = ("uint8", "uint16", "float32", "float64", "binary", "float")
 
@@ -81,12 +84,84 @@ def _note_result(benchmark, lib: str, result):
             benchmark.extra_info["result_copy_s"] = copy_time(r.shape, r.dtype.str)
 
 
+class _Call(NamedTuple):
+    func: Callable[..., Any]
+    args: tuple
+    kwargs: dict
+    single: Callable[[], Callable[[], Any]] | None
+
+
+# every implementation benchmarked in this process, by (group, lib): alternate() times them again
+_CALLS: dict[tuple[str, str], _Call] = {}
+
+
+def _time_call(call: _Call, number: int, clock: Callable[[], float]) -> float:
+    restore = call.single() if call.single is not None else None
+    try:
+        t0 = clock()
+        for _ in range(number):
+            call.func(*call.args, **call.kwargs)
+        return (clock() - t0) / number
+    finally:
+        if restore is not None:
+            restore()
+
+
+def alternate(estimates: Mapping[tuple[str, str], float], budget_s: float = 1.5,
+              min_rounds: int = 3, max_rounds: int = 31, near: float = 3.0,
+              clock: Callable[[], float] = time.perf_counter,
+              calls: Mapping[tuple[str, str], _Call] | None = None,
+              ) -> dict[tuple[str, str], tuple[float, int]]:
+    """Time the implementations of each group again, one call of each in turn, and return the
+    median of each, ``{(group, lib): (median_s, rounds)}``.
+
+    pytest-benchmark times one implementation after the other; on a shared machine whose speed
+    drifts within minutes that moved a ratio by up to 50 % (issue 27). Here every round calls
+    each implementation once (the starting one rotating from round to round), so a drift
+    touches all of them alike. Only the implementations within a factor ``near`` of mvt's time
+    (``estimates``: pytest-benchmark's medians) take part: a ratio far from 1 is not changed by
+    drift enough to matter, and the slow ones would leave few rounds for the rest. A group is
+    given ``budget_s`` over the estimated time of one round rounds, between ``min_rounds`` and
+    ``max_rounds``; a call of under 0.2 ms is repeated within one timing so that the clock's
+    resolution and overhead do not count.
+    """
+    calls = _CALLS if calls is None else calls
+    groups: dict[str, list[str]] = {}
+    for group, lib in calls:
+        groups.setdefault(group, []).append(lib)
+    out: dict[tuple[str, str], tuple[float, int]] = {}
+    for group in sorted(groups):
+        est = {lib: estimates.get((group, lib)) for lib in groups[group]}
+        ref = est.get("mvt-1t") or est.get("mvt")
+        if ref is None:
+            continue
+        libs = sorted(lib for lib, t in est.items()
+                      if t is not None and ref / near <= t <= ref * near)
+        if len(libs) < 2:
+            continue
+        number = {lib: max(1, int(2e-4 / max(est[lib], 1e-9))) for lib in libs}
+        per_round = sum(est[lib] * number[lib] for lib in libs)
+        rounds = int(min(max_rounds, max(min_rounds, budget_s // per_round)))
+        times: dict[str, list[float]] = {lib: [] for lib in libs}
+        gc.collect()
+        for lib in libs:       # a warm-up call each: caches, lazily built plans
+            _time_call(calls[(group, lib)], 1, clock)
+        for k in range(rounds):
+            s = k % len(libs)
+            for lib in libs[s:] + libs[:s]:
+                times[lib].append(_time_call(calls[(group, lib)], number[lib], clock))
+        for lib in libs:
+            out[(group, lib)] = (float(np.median(times[lib])), rounds)
+    return out
+
+
 def bench(benchmark, group: str, lib: str, func, *args, **kwargs):
     """Benchmark ``func(*args, **kwargs)`` as implementation ``lib`` of comparison ``group``.
 
     The first array argument is the image whose memory copy is the floor (results.py)."""
     _describe(benchmark, group, lib, args, kwargs)
     single = _one_thread(lib)
+    _CALLS[(group, lib)] = _Call(func, args, kwargs, single)
     restore = single() if single is not None else None
     try:
         result = benchmark(func, *args, **kwargs)
@@ -104,6 +179,7 @@ def bench_rounds(benchmark, group: str, lib: str, func, args, rounds: int,
     is not the first array argument."""
     _describe(benchmark, group, lib, args, {}, image)
     single = _one_thread(lib)
+    _CALLS[(group, lib)] = _Call(func, tuple(args), {}, single)
     restore = single() if single is not None else None
     try:
         result = benchmark.pedantic(func, args=args, rounds=rounds, iterations=1,

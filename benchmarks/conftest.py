@@ -11,7 +11,9 @@ names its implementation in ``benchmark.extra_info["lib"]``: ``"mvt"``, ``"mvt-1
     def test_ismooth_mvt(benchmark, camera512):
         bench(benchmark, "ismooth 512 uint8", "mvt", mvt.ismooth, camera512, 2)
 
-After the run a table per group is printed (the ratios of ``benchmarks/results.py``: mvt on
+After the run the implementations of each group that are near mvt's time are timed again, one
+call of each in turn (:func:`benchmarks.common.alternate`), so that the machine's drift does not
+move the ratios; then a table per group is printed (the ratios of ``benchmarks/results.py``: mvt on
 one thread against single-threaded OpenCV like for like and the best of SciPy/scikit-image, the
 default thread count against one thread, the time as a multiple of a memory copy of the image)
 and the summary is written as JSON: to ``--bench-json PATH`` (``make bench``:
@@ -32,6 +34,10 @@ import pytest
 def pytest_addoption(parser):
     parser.addoption("--bench-json", default=None,
                      help="where to write the benchmark summary (default .benchmarks/results.json)")
+    parser.addoption("--bench-sequential", action="store_true",
+                     help="take pytest-benchmark's medians as they are, without timing the "
+                          "implementations of each group again alternating (benchmarks.common."
+                          "alternate)")
 
 
 @pytest.fixture(scope="session")
@@ -91,6 +97,7 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     session = getattr(config, "_benchmarksession", None)
     if session is None or not session.benchmarks:
         return
+    from benchmarks.common import alternate
     from benchmarks.results import format_table, summarise, write_results
 
     records = []
@@ -98,10 +105,17 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         info = b.extra_info
         if info.get("lib") and b.stats is not None:
             records.append({**info, "group": b.group, "median_s": b.stats.median})
+    tr = terminalreporter
+    if records and not config.getoption("--bench-sequential"):
+        tr.write_line("timing each group's implementations again, alternating ...")
+        again = alternate({(r["group"], r["lib"]): r["median_s"] for r in records})
+        for r in records:
+            if (r["group"], r["lib"]) in again:
+                r["sequential_median_s"] = r["median_s"]
+                r["median_s"], r["rounds"] = again[(r["group"], r["lib"])]
     groups = summarise(records)
     if not groups:
         return
-    tr = terminalreporter
     tr.section("mvt against OpenCV (one thread), SciPy/scikit-image and its floor")
     for line in format_table(groups).splitlines():
         tr.write_line(line)

@@ -30,6 +30,10 @@ never renamed or removed):
   ``result_floor_multiple`` (over a copy of an array of the result's shape and dtype),
   ``opencv_equivalent`` and ``targets`` (issue 27: ``cv2`` ratio <= 1.5 where OpenCV has the
   operation, ``sci`` ratio < 1, ``threads`` ratio <= 1.1; None where not measured).
+- added: ``sequential_times_s``, pytest-benchmark's medians of the implementations that were
+  then timed again alternating (benchmarks/common.py, ``alternate``), whose medians are the
+  ``times_s`` of those, and ``alternating_rounds``, how many rounds that took (None: no
+  implementation was timed alternating).
 
 Regressions (``compare``): the machine is shared by several engineers and its load changes by
 the minute. Between two runs the time of a single-threaded function changed by up to 60 % (issue
@@ -116,7 +120,8 @@ def summarise(records: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
     records : iterable of mappings
         One per benchmark: ``group`` (str), ``lib`` (str), ``median_s`` (float), and optionally
         ``operation``, ``size``, ``dtype``, ``copy_s`` (a memory copy of the input) and
-        ``result_copy_s`` (a copy of the result), which the mvt records carry.
+        ``result_copy_s`` (a copy of the result), which the mvt records carry, and
+        ``sequential_median_s`` and ``rounds`` where ``median_s`` was timed alternating.
 
     Returns
     -------
@@ -126,8 +131,11 @@ def summarise(records: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
     """
     groups: dict[str, dict[str, Any]] = {}
     for r in records:
-        g = groups.setdefault(r["group"], {"times": {}, "info": {}})
+        g = groups.setdefault(r["group"], {"times": {}, "info": {}, "seq": {}})
         g["times"][r["lib"]] = float(r["median_s"])
+        if r.get("sequential_median_s") is not None:
+            g["seq"][r["lib"]] = float(r["sequential_median_s"])
+            g["info"]["rounds"] = r.get("rounds")
         for key in ("operation", "size", "dtype", "copy_s", "result_copy_s"):
             if r.get(key) is not None and (key not in g["info"] or r["lib"].startswith("mvt")):
                 g["info"][key] = r[key]
@@ -169,6 +177,9 @@ def summarise(records: Iterable[Mapping[str, Any]]) -> list[dict[str, Any]]:
             "copy_s": _round(copy_s),
             "result_floor_multiple": _round(_ratio(t_1t, info.get("result_copy_s")), 3),
             "opencv_equivalent": operation in OPENCV_EQUIVALENTS,
+            "alternating_rounds": info.get("rounds"),
+            "sequential_times_s": {lib: _round(t) for lib, t in
+                                   sorted(groups[name]["seq"].items())},
         }
         g["targets"] = {
             "cv2": (g["cv2_ratio"] <= TARGET_CV2) if has_cv2 else None,

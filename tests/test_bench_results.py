@@ -149,3 +149,69 @@ def test_table_marks_misses():
                            "median_s": 0.01}])
     line = R.format_table(groups).splitlines()[-1]
     assert line.startswith("irank median 5x5 2048 uint8") and "MISS cv2" in line
+
+
+def _fake(lib, cost, order, now, state=None):
+    """A call that costs ``cost`` seconds of the fake clock, more as the machine slows down
+    (1 % per call made so far), and records its name (and, with ``state``, the thread
+    setting it ran with)."""
+    def f():
+        order.append(lib if state is None else (lib, state["threads"]))
+        now[0] += cost * (1 + len(order) / 100)
+    return f
+
+
+def test_alternate_interleaves_so_drift_cancels():
+    from benchmarks import common as C
+
+    order, now = [], [0.0]
+    costs = {"mvt-1t": 2e-3, "cv2-1t": 1e-3, "scipy": 1e-1}
+    calls = {("g", lib): C._Call(_fake(lib, c, order, now), (), {}, None)
+             for lib, c in costs.items()}
+    got = C.alternate({("g", lib): c for lib, c in costs.items()}, budget_s=0.061, calls=calls,
+                      clock=lambda: now[0])
+    # SciPy is 50x slower than mvt: left to pytest-benchmark's time, never called here
+    assert set(got) == {("g", "mvt-1t"), ("g", "cv2-1t")}
+    assert "scipy" not in order
+    rounds = got[("g", "mvt-1t")][1]
+    assert rounds == 20                      # 61 ms over 3 ms per round
+    warm, timed = order[:2], order[2:]
+    assert sorted(warm) == ["cv2-1t", "mvt-1t"] and len(timed) == 2 * rounds
+    assert all(sorted(timed[2 * k:2 * k + 2]) == ["cv2-1t", "mvt-1t"] for k in range(rounds))
+    assert timed[0] != timed[2]              # the first of a round rotates
+    # the machine slowed by 40 % during the run; timed in turn, the ratio stays 2
+    assert got[("g", "mvt-1t")][0] / got[("g", "cv2-1t")][0] == pytest.approx(2.0, rel=0.02)
+
+
+def test_alternate_repeats_short_calls_and_sets_threads():
+    from benchmarks import common as C
+
+    order, now, state = [], [0.0], {"threads": 2}
+
+    def single():
+        state["threads"] = 1
+        return lambda: state.update(threads=2)
+
+    calls = {("g", "mvt"): C._Call(_fake("mvt", 1e-5, order, now, state), (), {}, None),
+             ("g", "mvt-1t"): C._Call(_fake("mvt-1t", 1e-5, order, now, state), (), {}, single)}
+    got = C.alternate({("g", "mvt"): 1e-5, ("g", "mvt-1t"): 1e-5}, budget_s=1.0,
+                      max_rounds=7, calls=calls, clock=lambda: now[0])
+    assert got[("g", "mvt")][1] == 7
+    # 20 calls per timing (0.2 ms of 10 us calls), after one warm-up call each
+    assert len(order) == 2 * (1 + 7 * 20)
+    assert {t for lib, t in order if lib == "mvt-1t"} == {1}
+    assert {t for lib, t in order if lib == "mvt"} == {2}
+    assert state["threads"] == 2             # restored
+
+
+def test_summarise_keeps_the_sequential_times():
+    recs = [{"group": "g 512 uint8", "lib": "mvt", "median_s": 0.002,
+             "sequential_median_s": 0.003, "rounds": 9},
+            {"group": "g 512 uint8", "lib": "cv2-1t", "median_s": 0.001,
+             "sequential_median_s": 0.0012, "rounds": 9},
+            {"group": "g 512 uint8", "lib": "scipy", "median_s": 0.05}]
+    (g,) = R.summarise(recs)
+    assert g["times_s"] == {"cv2-1t": 0.001, "mvt": 0.002, "scipy": 0.05}
+    assert g["sequential_times_s"] == {"cv2-1t": 0.0012, "mvt": 0.003}
+    assert g["alternating_rounds"] == 9
+    assert g["mvt_ratio"] == pytest.approx(2.0)
