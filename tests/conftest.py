@@ -111,3 +111,30 @@ def pytest_collection_modifyitems(config, items):
     items.sort(key=lambda item: 0 if item.path.name == "test_docs.py"
                else 1 if "browser" in item.path.parts else 2)
 
+
+
+# --- CI's time shares (DEVELOPERS.md: the test suite <= 10 min, docs, coursework and Dask <= 6
+# each): the time of each part, summed over its tests' set-up, call and tear-down.
+_SHARES = {"docs": ("test_docs.py",), "coursework": ("test_coursework.py",),
+           "dask": ("test_dask_",), "browser": ("browser", "test_widgets.py"),
+           "notebooks": ("test_notebooks.py",)}
+_share_s: dict[str, float] = {}
+
+
+def _share(nodeid: str) -> str:
+    parts = nodeid.split("::", 1)[0].split("/")
+    for share, marks in _SHARES.items():
+        if any(p.startswith(m) for p in parts for m in marks):
+            return share
+    return "library"
+
+
+def pytest_runtest_logreport(report):
+    share = _share(report.nodeid)
+    _share_s[share] = _share_s.get(share, 0.0) + report.duration
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _share_s:
+        terminalreporter.write_line(
+            "time by part: " + ", ".join(f"{k} {v:.0f} s" for k, v in sorted(_share_s.items())))
