@@ -40,7 +40,13 @@ def conditioning(p: np.ndarray, centred: tuple[np.ndarray, np.ndarray] | None = 
 def centred_xy(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The centroid ``c`` of (N, 2) points, ``p.mean(axis=0)`` (its own reduction, whose order of
     summation depends on the memory layout of p), and the centred columns ``x - cx, y - cy``."""
-    c = np.add.reduce(p, axis=0) / p.shape[0]
+    if p.flags.c_contiguous and not p.flags.f_contiguous:
+        # add.reduce down the rows of C-ordered points runs an inner loop of 2 elements per
+        # row (35 us for 1000 points); accumulate sums in the same order, row after row, in
+        # a quarter of the time (the same bits: tested up to 2e6 points)
+        c = np.add.accumulate(p, axis=0)[-1] / p.shape[0]
+    else:  # pairwise down each contiguous column (or one point)
+        c = np.add.reduce(p, axis=0) / p.shape[0]
     return c, p[:, 0] - c[0], p[:, 1] - c[1]
 
 
@@ -64,10 +70,9 @@ def apply(T: np.ndarray, p: np.ndarray) -> np.ndarray:
     return p @ T[:2, :2].T + T[:2, 2]
 
 
-def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int, conditions: bool = False
-               ) -> tuple[Any, ...]:
-    """Two (N, 2) point sets of equal length with at least ``min_rows`` points, not collinear;
-    with ``conditions``, also their :func:`conditioning` (computed on the way)."""
+def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[np.ndarray, np.ndarray]:
+    """Two (N, 2) point sets of equal length with at least ``min_rows`` points, not
+    collinear."""
     pa = _points(Pa, func, "Pa")
     pb = _points(Pb, func, "Pb")
     if pa.shape[0] != pb.shape[0]:
@@ -76,27 +81,91 @@ def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int, conditions: bool = Fa
     if pa.shape[0] < min_rows:
         raise ValueError(f"{func}: needs at least {min_rows} corresponding points, "
                          f"got {pa.shape[0]}")
-    out: list[Any] = [pa, pb]
     for name, p in (("Pa", pa), ("Pb", pb)):
         centred = centred_xy(p)
         if not _spread(p.shape[0], centred[1], centred[2]):
-            q = p - p.mean(axis=0)
-            s = np.linalg.svd(q, compute_uv=False)
-            if s[0] == 0 or s[1] <= 1e-9 * s[0]:
-                raise ValueError(f"{func}: the points of {name!r} are all collinear (or "
-                                 "identical)")
-        if conditions:
-            out.append(conditioning(p, centred))
-    return tuple(out)
+            _collinear(func, name, p)
+    return pa, pb
+
+
+def _collinear(func: str, name: str, p: np.ndarray) -> None:
+    """Raise when the singular values of the centred points p say they are collinear."""
+    s = np.linalg.svd(p - p.mean(axis=0), compute_uv=False)
+    if s[0] == 0 or s[1] <= 1e-9 * s[0]:
+        raise ValueError(f"{func}: the points of {name!r} are all collinear (or identical)")
+
+
+def _usable(P: Any) -> bool:
+    """Whether ``P`` is a contiguous (N, 2) float64 array, which :func:`_points` takes as it
+    is when it is finite."""
+    return type(P) is np.ndarray and P.dtype == np.float64 and P.dtype.isnative and \
+        P.ndim == 2 and P.shape[1] == 2 and (P.flags.c_contiguous or P.flags.f_contiguous)
+
+
+def conditioned_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[Any, ...]:
+    """:func:`check_pair` and the Hartley conditioning of both sets: ``(pa, pb, q, ca, cb)``,
+    ``q`` (2, 3, N) the conditioned homogeneous coordinates ``[x, y, 1]`` of pa (``q[0]``)
+    and pb, ``ca``, ``cb`` the :func:`conditioning` of each.
+
+    The two sets are the rows of one (4, N) array, so that each step is one NumPy call for
+    both, with the bits of :func:`check_pair`, :func:`conditioning` and :func:`conditioned`
+    (the same sums in the same order; the scatter matrices of the collinearity test are one
+    product, whose rounding the test's margin covers whatever its order)."""
+    if _usable(Pa) and _usable(Pb) and Pa.shape[0] == Pb.shape[0] >= min_rows:
+        P = np.concatenate((Pa.T, Pb.T))
+        fast = bool(np.isfinite(P).all())
+    else:
+        fast = False
+    if not fast:  # the argument checks raise, with check_pair's messages
+        Pa, Pb = check_pair(func, Pa, Pb, min_rows)
+        P = np.concatenate((Pa.T, Pb.T))
+    q, ca, cb, D = condition(P, Pa, Pb)
+    if fast:
+        n = P.shape[1]
+        G = D @ D.T  # x·x, x·y, y·y of each set: the scatter matrices of _spread
+        for k, (name, p) in enumerate((("Pa", Pa), ("Pb", Pb))):
+            i = 2 * k
+            if not _spread_of(n, float(G[i, i]), float(G[i, i + 1]), float(G[i + 1, i + 1])):
+                _collinear(func, name, p)
+    return Pa, Pb, q, ca, cb
+
+
+def condition(P: np.ndarray, pa: np.ndarray, pb: np.ndarray
+              ) -> tuple[np.ndarray, tuple[float, float, float], tuple[float, float, float],
+                         np.ndarray]:
+    """The conditioning of the point sets pa, pb of the (4, N) rows ``P = [pa.T; pb.T]``:
+    ``(q, ca, cb, D)``, as :func:`conditioned_pair` (``D`` the centred rows). The centroid of
+    each set is summed as :func:`centred_xy` sums it for its layout."""
+    n = P.shape[1]
+    c = np.empty(4)
+    for k, p in enumerate((pa, pb)):
+        rows = P[2 * k:2 * k + 2]
+        if p.flags.c_contiguous and not p.flags.f_contiguous:
+            c[2 * k:2 * k + 2] = np.add.accumulate(rows, axis=1)[:, -1]
+        else:
+            c[2 * k:2 * k + 2] = np.add.reduce(rows, axis=1)
+    c /= n
+    D = P - c[:, None]
+    d2 = D * D
+    r = np.add(d2[0::2], d2[1::2], out=np.empty((2, n)))  # C-ordered: each row one sum
+    np.sqrt(r, out=r)
+    dist = (np.add.reduce(r, axis=1) / n).tolist()
+    cx = c.tolist()
+    sa = float(np.sqrt(2.0) / dist[0]) if dist[0] > 0 else 1.0
+    sb = float(np.sqrt(2.0) / dist[1]) if dist[1] > 0 else 1.0
+    ca, cb = (sa, -sa * cx[0], -sa * cx[1]), (sb, -sb * cx[2], -sb * cx[3])
+    q = np.empty((2, 3, n))
+    q[:, 2] = 1.0
+    np.multiply(P.reshape(2, 2, n), np.array([sa, sb])[:, None, None], out=q[:, :2])
+    q[:, :2] += np.array([ca[1:], cb[1:]])[:, :, None]
+    return q, ca, cb, D
 
 
 def _points(P: Any, func: str, name: str) -> np.ndarray:
     """``check_points(P, func, name)``; a finite, contiguous (N, 2) float64 array as it is
     (check_points' copy keeps its layout, so the sums over it are the same; nothing here writes
     to it)."""
-    if type(P) is np.ndarray and P.dtype == np.float64 and P.dtype.isnative and P.ndim == 2 \
-            and P.shape[1] == 2 and (P.flags.c_contiguous or P.flags.f_contiguous) \
-            and np.isfinite(P).all():
+    if _usable(P) and np.isfinite(P).all():
         return P
     return check_points(P, func, name, ncols=2)
 
@@ -108,7 +177,11 @@ def _spread(n: int, x: np.ndarray, y: np.ndarray) -> bool:
     ``det G > t·trace²`` means ``s1/s0 > sqrt(t)`` (t >= 1e-10) up to the rounding of G's sums,
     which is below ``4·N·eps·trace²``, and t exceeds that by 1e-10 (against the 1e-18 the test
     needs). False (and NaN from overflow) leaves the decision to the SVD, as before."""
-    a, b, d = float(x @ x), float(x @ y), float(y @ y)
+    return _spread_of(n, float(x @ x), float(x @ y), float(y @ y))
+
+
+def _spread_of(n: int, a: float, b: float, d: float) -> bool:
+    """:func:`_spread` from the scatter matrix ``[[a, b], [b, d]]``."""
     t = 1e-10 + 8.0 * n * np.finfo(np.float64).eps
     return bool(a * d - b * b > t * (a + d) ** 2)
 
@@ -144,31 +217,25 @@ def _below(shape: tuple[int, int], n: int) -> np.ndarray:
     return ~np.triu(np.ones(shape, dtype=bool))
 
 
-def svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``numpy.linalg.svd(A)`` of float64 (..., m, n) ``A``: its gufunc (``?gesdd``) called
-    directly, without the checks and conversions of the wrapper (a third of its time on 9x9)."""
-    if _GUFUNCS is None:
-        return np.linalg.svd(A)
-    with np.errstate(call=_svd_failed, invalid="call", over="ignore", divide="ignore",
-                     under="ignore"):
-        return _GUFUNCS.svd_f(A, signature="d->ddd")
+def _lapack(name: str, signature: str, fallback: Callable[[np.ndarray], Any], failure: str,
+            doc: str) -> Callable[[np.ndarray], Any]:
+    """``fallback`` (a ``numpy.linalg`` function) of float64 (..., n, n) arrays by its gufunc
+    ``name`` called directly: the same LAPACK call, without the checks and conversions of the
+    wrapper (a third of its time on 9x9), raising ``LinAlgError(failure)`` where it would."""
+    gufunc = getattr(_GUFUNCS, name, None)
 
+    def failed(*_: Any) -> None:
+        raise np.linalg.LinAlgError(failure)
 
-def _svd_failed(*_: Any) -> None:
-    raise np.linalg.LinAlgError("SVD did not converge")
+    def call(A: np.ndarray) -> Any:
+        if gufunc is None:  # pragma: no cover - another NumPy: the public function
+            return fallback(A)
+        with np.errstate(call=failed, invalid="call", over="ignore", divide="ignore",
+                         under="ignore"):
+            return gufunc(A, signature=signature)
 
-
-def inv(A: np.ndarray) -> np.ndarray:
-    """``numpy.linalg.inv(A)`` of float64 (..., n, n) ``A``, its gufunc (``?gesv``) directly."""
-    if _GUFUNCS is None:
-        return np.linalg.inv(A)
-    with np.errstate(call=_singular, invalid="call", over="ignore", divide="ignore",
-                     under="ignore"):
-        return _GUFUNCS.inv(A, signature="d->d")
-
-
-def _singular(*_: Any) -> None:
-    raise np.linalg.LinAlgError("Singular matrix")
+    call.__doc__ = doc
+    return call
 
 
 try:  # the gufuncs behind numpy.linalg (the same LAPACK calls, so the same bits: tested)
@@ -176,8 +243,16 @@ try:  # the gufuncs behind numpy.linalg (the same LAPACK calls, so the same bits
 except ImportError:  # pragma: no cover - another NumPy: the public functions
     _GUFUNCS = None
 
+svd = _lapack("svd_f", "d->ddd", np.linalg.svd, "SVD did not converge",
+              "``numpy.linalg.svd(A)`` (``?gesdd``) of float64 (..., m, n) ``A``.")
+inv = _lapack("inv", "d->d", np.linalg.inv, "Singular matrix",
+              "``numpy.linalg.inv(A)`` (``?gesv``) of float64 (..., n, n) ``A``.")
+eigh = _lapack("eigh_lo", "d->dd", np.linalg.eigh, "Eigenvalues did not converge",
+               "``numpy.linalg.eigh(A)`` (``?syevd``, lower triangle) of float64 (..., n, n) "
+               "``A``: ascending eigenvalues and the eigenvectors as columns.")
 
-def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
+
+def solve(A: np.ndarray, how: str, func: str, what: str, normal: bool = False) -> np.ndarray:
     """The solution ``h`` (9,) of ``A @ h ≈ 0`` by one of Release 2's methods.
 
     'eig': the eigenvector of ``AᵀA`` with the smallest eigenvalue (computed as the last right
@@ -188,9 +263,21 @@ def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
     the conditioned coordinates used here the fixed element is the largest one of the 'eig'
     solution, which keeps the problem well posed (an element near 0, such as ``F[2, 2]`` of a
     rectified stereo pair, cannot be fixed to 1).
+
+    ``normal``: 'eig' of more than 9 equations takes the eigenvector of ``AᵀA`` itself where
+    its eigenvalues are well separated (fmatrix: its conditioned systems are, and its results
+    move by 1e-16 relative; homography's 2N x 9 systems less so, 1e-11, and keep the SVD).
     """
     if A.shape[0] < 8:
         raise ValueError(f"{func}: too few equations to determine a {what}")
+    if normal and how == "eig" and A.shape[0] > _NORMAL_ROWS:
+        # The eigenvector itself, of the 9x9 AᵀA (one product and ?syevd: half the time of
+        # the QR and the SVD of its factor). Its error is about eps·λ₉/(λ₂ - λ₁) (λ ascending),
+        # the SVD's eps·σ₁/σ₈; a gap of 1e-4·λ₉ or more bounds it by 2e-12 and means
+        # σ₈ > 1e-2·σ₁, far from the degeneracy below. A smaller gap goes the SVD's way.
+        w, V = eigh(A.T @ A)
+        if w[1] - w[0] > 1e-4 * w[8]:
+            return V[:, 0]
     # Every method depends on A only through AᵀA: replacing A by its (9, 9) triangular factor
     # (A = QR, |A h| = |R h| for every h) gives the same solutions from 9 rows instead of 2N.
     A = triangular(A)
@@ -214,6 +301,26 @@ def solve(A: np.ndarray, how: str, func: str, what: str) -> np.ndarray:
     out[cols] = x
     out[k] = 1.0
     return out
+
+
+# 'eig' solves on AᵀA from this many equations (a minimal sample keeps the SVD: RANSAC's
+# stacked fits have its bits)
+_NORMAL_ROWS = 9
+
+
+def fit_conditioned(pa: np.ndarray, pb: np.ndarray, design: Callable[[np.ndarray], np.ndarray],
+                    how: str, func: str, what: str, q: np.ndarray | None = None,
+                    ca: tuple[float, float, float] | None = None,
+                    cb: tuple[float, float, float] | None = None, normal: bool = False
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The linear fit shared by ``homography`` and ``fmatrix`` on all of pa, pb: both point
+    sets conditioned (``q, ca, cb``: from :func:`conditioned_pair`, when known), the system
+    ``design(q)`` solved by :func:`solve` (with ``normal``). Returns the solution (9,) and the
+    two conditioning similarities (3, 3), ``Ta`` and ``Tb``."""
+    if q is None or ca is None or cb is None:
+        q, ca, cb, _ = condition(np.concatenate((pa.T, pb.T)), pa, pb)
+    h = solve(design(q), how, func, what, normal)
+    return h, similarity(*ca), similarity(*cb)
 
 
 def scale_unit33(M: np.ndarray) -> np.ndarray:

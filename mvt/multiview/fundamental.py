@@ -14,16 +14,14 @@ from ..cameras.transforms import rotation_from_vector
 from ._estimate import (
     check_how,
     check_pair,
-    conditioned,
-    conditioning,
+    conditioned_pair,
+    fit_conditioned,
     fit_each,
     normaliser,
     ransac,
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
-    similarity,
-    solve,
     solve_conditioned_batch,
     svd,
 )
@@ -32,20 +30,12 @@ from .homography import RansacResult, check_matrix33
 __all__ = ["epidist", "epiline", "fmatrix", "frefine"]
 
 
-def _design(xa: np.ndarray, ya: np.ndarray, xb: np.ndarray, yb: np.ndarray) -> np.ndarray:
-    """One row per correspondence of A f = 0, f = F row-major, for pbᵀ F pa = 0: (N, 9),
-    Fortran-ordered, the layout LAPACK's QR works on (no copy)."""
-    A = np.empty((9, len(xa)))
-    np.multiply(xa, xb, out=A[0])
-    np.multiply(ya, xb, out=A[1])
-    A[2] = xb
-    np.multiply(xa, yb, out=A[3])
-    np.multiply(ya, yb, out=A[4])
-    A[5] = yb
-    A[6] = xa
-    A[7] = ya
-    A[8] = 1.0
-    return A.T
+def _design(q: np.ndarray) -> np.ndarray:
+    """One row per correspondence of A f = 0, f = F row-major, for pbᵀ F pa = 0, from the
+    conditioned coordinates ``q`` (2, 3, N) of :func:`_estimate.conditioned_pair`: (N, 9),
+    ``[xb, yb, 1] ⊗ [xa, ya, 1]`` in each row, by one product; Fortran-ordered, the layout
+    LAPACK's QR works on (no copy)."""
+    return (q[1][:, None, :] * q[0][None, :, :]).reshape(9, q.shape[2]).T
 
 
 def _rank2(F: np.ndarray) -> np.ndarray:
@@ -55,15 +45,13 @@ def _rank2(F: np.ndarray) -> np.ndarray:
     return U @ D @ Vt
 
 
-def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float] | None = None,
+def _fit(pa: np.ndarray, pb: np.ndarray, how: str, q: np.ndarray | None = None,
+         ca: tuple[float, float, float] | None = None,
          cb: tuple[float, float, float] | None = None) -> np.ndarray:
-    """The fit on all of pa, pb; ``ca``, ``cb``: their conditioning when known."""
-    ca = conditioning(pa) if ca is None else ca
-    cb = conditioning(pb) if cb is None else cb
-    f = solve(_design(*conditioned(pa, *ca), *conditioned(pb, *cb)), how, "fmatrix",
-              "fundamental matrix")
-    F = similarity(*cb).T @ _rank2(f.reshape(3, 3)) @ similarity(*ca)
-    return scale_unit33(F)
+    """The fit on all of pa, pb; ``q``, ``ca``, ``cb``: their conditioning when known."""
+    f, Ta, Tb = fit_conditioned(pa, pb, _design, how, "fmatrix", "fundamental matrix", q, ca,
+                                cb, normal=True)
+    return scale_unit33(Tb.T @ _rank2(f.reshape(3, 3)) @ Ta)
 
 
 def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
@@ -170,8 +158,8 @@ def fmatrix(
     """
     how = check_how(how, "fmatrix")
     if how != "ransac":
-        pa, pb, ca, cb = check_pair("fmatrix", Pa, Pb, 8, conditions=True)
-        F = _fit(pa, pb, how, ca, cb)
+        pa, pb, q, ca, cb = conditioned_pair("fmatrix", Pa, Pb, 8)
+        F = _fit(pa, pb, how, q, ca, cb)
         if log.isEnabledFor(logging.INFO):  # the distances cost as much as the fit
             log.info("fmatrix: maximum residual %f pix",
                      float(_line_distances(F, pa, pb)[:, 0].max()))

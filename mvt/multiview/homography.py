@@ -12,16 +12,14 @@ from .._util import check_array, check_points, describe
 from ._estimate import (
     check_how,
     check_pair,
-    conditioned,
-    conditioning,
+    conditioned_pair,
+    fit_conditioned,
     fit_each,
     inv,
     ransac,
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
-    similarity,
-    solve,
     solve_conditioned_batch,
 )
 
@@ -44,9 +42,11 @@ def check_matrix33(M: Any, func: str, name: str) -> np.ndarray:
     return arr
 
 
-def _design(xe: np.ndarray, ye: np.ndarray, xd: np.ndarray, yd: np.ndarray) -> np.ndarray:
-    """Two rows per correspondence of the homogeneous system A h = 0 (h = H row-major): (2N, 9),
+def _design(q: np.ndarray) -> np.ndarray:
+    """Two rows per correspondence of the homogeneous system A h = 0 (h = H row-major), from
+    the conditioned coordinates ``q`` (2, 3, N) of :func:`_estimate.conditioned_pair`: (2N, 9),
     Fortran-ordered, the layout LAPACK's QR works on."""
+    (xe, ye), (xd, yd) = q[0, :2], q[1, :2]
     A = np.zeros((9, 2 * len(xe)))
     A[0, 0::2], A[1, 0::2], A[2, 0::2] = xe, ye, 1.0
     nxe, nye = -xe, -ye
@@ -77,15 +77,12 @@ def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
     return A.reshape(B, 2 * k, 9)
 
 
-def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float] | None = None,
+def _fit(pa: np.ndarray, pb: np.ndarray, how: str, q: np.ndarray | None = None,
+         ca: tuple[float, float, float] | None = None,
          cb: tuple[float, float, float] | None = None) -> np.ndarray:
-    """The fit on all of pa, pb; ``ca``, ``cb``: their conditioning when known."""
-    ca = conditioning(pa) if ca is None else ca
-    cb = conditioning(pb) if cb is None else cb
-    h = solve(_design(*conditioned(pa, *ca), *conditioned(pb, *cb)), how, "homography",
-              "homography")
-    H = inv(similarity(*cb)) @ h.reshape(3, 3) @ similarity(*ca)
-    return scale_unit33(H)
+    """The fit on all of pa, pb; ``q``, ``ca``, ``cb``: their conditioning when known."""
+    h, Ta, Tb = fit_conditioned(pa, pb, _design, how, "homography", "homography", q, ca, cb)
+    return scale_unit33(inv(Tb) @ h.reshape(3, 3) @ Ta)
 
 
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
@@ -209,8 +206,8 @@ def homography(
     """
     how = check_how(how, "homography")
     if how != "ransac":
-        pa, pb, ca, cb = check_pair("homography", Pa, Pb, 4, conditions=True)
-        return _fit(pa, pb, how, ca, cb)
+        pa, pb, q, ca, cb = conditioned_pair("homography", Pa, Pb, 4)
+        return _fit(pa, pb, how, q, ca, cb)
     n_iter, th, how2 = ransac_args("homography", iter, thresh, how2)
     pa, pb = check_pair("homography", Pa, Pb, 4)
 
