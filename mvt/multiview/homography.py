@@ -10,17 +10,19 @@ import numpy as np
 from .._records import RecordArray
 from .._util import check_array, check_points, describe
 from ._estimate import (
+    _GUFUNCS,
+    apply_batch,
     check_how,
     check_pair,
     conditioned_pair,
     fit_conditioned,
     fit_each,
     inv,
+    normaliser_batch,
     ransac,
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
-    solve_conditioned_batch,
 )
 
 __all__ = ["RansacResult", "homography", "homtrans", "invhomog", "check_matrix33"]
@@ -60,36 +62,53 @@ def _design(q: np.ndarray) -> np.ndarray:
     return A.T
 
 
-def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
-    """:func:`_design` of each of a stack of samples (B, k, 2): (B, 2k, 9), C-ordered (the
-    stacked QR copies it)."""
-    B, k = pa.shape[:2]
-    A = np.zeros((B, k, 2, 9))
-    npa = -pa
-    A[:, :, 0, 0:2] = pa
-    A[:, :, 0, 2] = 1.0
-    A[:, :, 0, 6:8] = npa * pb[:, :, 0:1]  # -xe·xd, -ye·xd
-    A[:, :, 0, 8] = -pb[:, :, 0]
-    A[:, :, 1, 3:5] = pa
-    A[:, :, 1, 5] = 1.0
-    A[:, :, 1, 6:8] = npa * pb[:, :, 1:2]  # -xe·yd, -ye·yd
-    A[:, :, 1, 8] = -pb[:, :, 1]
-    return A.reshape(B, 2 * k, 9)
-
-
 def _fit(pa: np.ndarray, pb: np.ndarray, how: str, q: np.ndarray | None = None,
          ca: tuple[float, float, float] | None = None,
          cb: tuple[float, float, float] | None = None) -> np.ndarray:
-    """The fit on all of pa, pb; ``q``, ``ca``, ``cb``: their conditioning when known."""
+    """The fit on all of pa, pb; ``q``, ``ca``, ``cb``: their conditioning when known. Four
+    points, the minimal case, are fitted by :func:`_fit_batch` (exact, whatever ``how``)."""
+    if len(pa) == 4:
+        H, ok = _fit_batch(pa[None], pb[None], how)
+        if not ok[0]:
+            raise ValueError("homography: the points do not determine a unique homography "
+                             "(degenerate configuration, e.g. three of four on one line)")
+        return H[0]
     h, Ta, Tb = fit_conditioned(pa, pb, _design, how, "homography", "homography", q, ca, cb)
     return scale_unit33(inv(Tb) @ h.reshape(3, 3) @ Ta)
 
 
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`_fit` of each of a stack of minimal samples (B, 4, 2), with the bits of
-    :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
-    Ta, Tb, h, ok = solve_conditioned_batch(pa, pb, _design_batch, how)
-    H = inv(Tb) @ h.reshape(-1, 3, 3) @ Ta
+    """The homography of each of a stack of 4-point samples (B, 4, 2), exactly through its
+    points (so the same for every ``how``): the models (B, 3, 3) and a (B,) mask, False for a
+    sample with three points on one line (in either image) or nearly so.
+
+    In closed form, by projective bases: the conditioned homogeneous points ``x1..x4`` of a
+    set are ``M·e1, M·e2, M·e3, M·(1, 1, 1)`` for ``M = [x1 x2 x3]·diag(λ)``, ``λ = [x1 x2
+    x3]⁻¹ x4``, and H = Mb·Ma⁻¹ maps the first set's basis onto the second's. ``λᵢ`` is the
+    ratio of the areas of two triangles of the points (the one without point i and the one
+    without point 4): a sample is accepted where every ratio of those four areas exceeds
+    1e-10. One stacked 3x3 solve, inverse and product for all samples, where the SVD of each
+    9x9 system cost as much as OpenCV's whole RANSAC; the hypotheses move by rounding only,
+    and RANSAC's result, refitted on the consensus set, is the same."""
+    del how
+    B = len(pa)
+    both = np.concatenate([pa, pb])
+    T = normaliser_batch(both)
+    X = np.empty((2 * B, 3, 4))
+    X[:, :2] = np.swapaxes(apply_batch(T, both), 1, 2)
+    X[:, 2] = 1.0
+    with np.errstate(all="ignore"):  # a singular basis gives NaN, rejected below
+        if _GUFUNCS is not None:
+            lam = _GUFUNCS.solve1(X[:, :, :3], X[:, :, 3], signature="dd->d")
+        else:  # pragma: no cover - another NumPy
+            lam = np.linalg.solve(X[:, :, :3], X[:, :, 3:])[..., 0]
+        a = np.abs(lam)
+        good = np.minimum(a.min(axis=1), 1.0) > 1e-10 * np.maximum(a.max(axis=1), 1.0)
+        M = X[:, :, :3] * lam[:, None, :]
+        ok = good[:B] & good[B:]
+        M[:B][~ok] = np.eye(3)  # degenerate: any invertible stand-in, dropped by the mask
+        M[B:][~ok] = np.eye(3)
+        H = inv(T[B:]) @ (M[B:] @ inv(M[:B])) @ T[:B]
     return scale_unit33_batch(H), ok
 
 
@@ -179,7 +198,9 @@ def homography(
     mean distance sqrt(2)), which makes the fit accurate at pixel scale; Release 2 solved the raw
     system. Release 2's 'lsq', 'svd' and 'pinv' fixed ``H[2, 2] = 1`` in pixel coordinates; in
     the conditioned coordinates the element fixed is the largest one of the 'eig' solution, so
-    the problem stays well posed. For exact data all methods give the same ``H``.
+    the problem stays well posed. For exact data all methods give the same ``H``; with exactly
+    four points (the minimal case, which RANSAC samples) ``H`` maps them exactly and is
+    computed in closed form (projective bases) whatever the method.
 
     References
     ----------
