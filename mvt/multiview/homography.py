@@ -114,27 +114,29 @@ def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np
 
 def _within(p: np.ndarray, H: np.ndarray, q: np.ndarray, thresh: float) -> np.ndarray:
     """(B, N) mask ``|homtrans(H[i], p) - q| <= thresh`` for a stack of homographies (B, 3, 3),
-    as the homtrans kernel and ``numpy.hypot`` decide it (NaN: outside).
+    as the homtrans kernel and ``numpy.hypot`` decide it (NaN: outside). With stacks of D
+    point sets p, q (D, N, 2) and of homographies (D, B, 3, 3), the (D, B, N) masks of each
+    set under its homographies (RANSAC's two directions in one pass: half the NumPy calls).
 
     The transfer has the bits of the kernel (each sum left to right, then the division). The
     distance ``hypot(u, v)`` (within an ulp of sqrt(u² + v²)) is computed only where
     ``u² + v²`` is within 1e-9 of ``thresh²``; elsewhere the squared distance, within a few
     ulps of the true one, decides the same way."""
-    x, y = p[:, 0], p[:, 1]
-    h = H[:, :, :, None]
-    s = h[:, 2, 0] * x
-    s += h[:, 2, 1] * y
-    s += h[:, 2, 2]
-    u = h[:, 0, 0] * x
-    u += h[:, 0, 1] * y
-    u += h[:, 0, 2]
+    x, y = p[..., None, :, 0], p[..., None, :, 1]
+    h = H[..., None]
+    s = h[..., 2, 0, :] * x
+    s += h[..., 2, 1, :] * y
+    s += h[..., 2, 2, :]
+    u = h[..., 0, 0, :] * x
+    u += h[..., 0, 1, :] * y
+    u += h[..., 0, 2, :]
     u /= s
-    u -= q[:, 0]
-    v = h[:, 1, 0] * x
-    v += h[:, 1, 1] * y
-    v += h[:, 1, 2]
+    u -= q[..., None, :, 0]
+    v = h[..., 1, 0, :] * x
+    v += h[..., 1, 1, :] * y
+    v += h[..., 1, 2, :]
     v /= s
-    v -= q[:, 1]
+    v -= q[..., None, :, 1]
     if not 1e-100 < thresh < 1e100:  # the squares would underflow or overflow
         return np.hypot(u, v) <= thresh
     d2 = np.multiply(u, u, out=s)
@@ -263,15 +265,16 @@ def homography(
     def fit_batch(idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return fit_each(lambda i: _fit_batch(pa[i], pb[i], how2), fit, idx)
 
+    forward_back, back_forward = np.stack([pa, pb]), np.stack([pb, pa])
+
     def inliers_batch(Hs: np.ndarray) -> np.ndarray:
         try:
             His = inv(Hs)
         except np.linalg.LinAlgError:  # one of them singular: each alone
             return np.array([np.all(errors(H) <= th, axis=1) for H in Hs])
         with np.errstate(all="ignore"):
-            ok = _within(pa, Hs, pb, th)
-            ok &= _within(pb, His, pa, th)
-        return ok
+            ok = _within(forward_back, np.stack([Hs, His]), back_forward, th)
+        return ok[0] & ok[1]
 
     H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng, fit_batch,
                         inliers_batch)
