@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from scipy.linalg import lapack
 
-from .._util import check_int, check_points, check_real, describe
+from .._util import check_choice, check_int, check_points, check_real, describe
 
 METHODS = ("lsq", "svd", "pinv", "eig")
 
@@ -333,8 +333,6 @@ def scale_unit33(M: np.ndarray) -> np.ndarray:
 
 
 def check_how(how: Any, func: str, allow_ransac: bool = True, name: str = "how") -> str:
-    from .._util import check_choice
-
     return check_choice(how, METHODS + (("ransac",) if allow_ransac else ()), func, name)
 
 

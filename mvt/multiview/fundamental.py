@@ -39,10 +39,11 @@ def _design(q: np.ndarray) -> np.ndarray:
 
 
 def _rank2(F: np.ndarray) -> np.ndarray:
+    """``U·diag(s1, s2, 0)·Vᵀ`` of ``F = U·diag(s)·Vᵀ``, as ``(U[:, :2]·s[:2]) @ Vᵀ[:2]``: the
+    products with the zero singular value add exact zeros, so the same bits (tested) in two
+    NumPy calls fewer."""
     U, s, Vt = svd(F)
-    D = np.zeros((3, 3))
-    D[0, 0], D[1, 1] = s[0], s[1]
-    return U @ D @ Vt
+    return (U[:, :2] * s[:2]) @ Vt[:2]
 
 
 def _fit(pa: np.ndarray, pb: np.ndarray, how: str, q: np.ndarray | None = None,
@@ -66,9 +67,8 @@ def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np
     :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
     Ta, Tb, f, ok = solve_conditioned_batch(pa, pb, _design_batch, how)
     U, s, Vt = svd(f.reshape(-1, 3, 3))
-    D = np.zeros((len(f), 3, 3))
-    D[:, 0, 0], D[:, 1, 1] = s[:, 0], s[:, 1]
-    F = np.swapaxes(Tb, 1, 2) @ (U @ D @ Vt) @ Ta  # Tb.T: the same strides as in _fit
+    F = np.swapaxes(Tb, 1, 2) @ ((U[:, :, :2] * s[:, None, :2]) @ Vt[:, :2]) @ Ta  # Tb.T: the
+    # same strides as in _fit
     return scale_unit33_batch(F), ok
 
 
