@@ -489,7 +489,10 @@ def _scaled(p: np.ndarray, zero: float, scale: float, gain: float, top: int) -> 
 
 def _codes(p: np.ndarray, top: int) -> bool:
     """Whether ``p`` holds unsigned codes of at most 16 bits, none above ``top``."""
-    return p.dtype.kind in "ub" and p.dtype.itemsize <= 2 and int(p.max()) <= top
+    if p.dtype.kind not in "ub" or p.dtype.itemsize > 2:
+        return False
+    # every uint8 is <= 255: no pass over the plane (50 us of yuv2rgb2's 1024x1024 frame)
+    return (p.dtype.itemsize == 1 and top >= 255) or int(p.max()) <= top
 
 
 # the _colour.yuv_rgb kernel's time per output pixel, in ns, for run_bands (measured here at
