@@ -55,16 +55,6 @@ def similarity(s: float, tx: float, ty: float) -> np.ndarray:
     return np.array([[s, 0.0, tx], [0.0, s, ty], [0.0, 0.0, 1.0]])
 
 
-def conditioned(p: np.ndarray, s: float, tx: float, ty: float) -> tuple[np.ndarray, np.ndarray]:
-    """The columns x, y of ``apply(similarity(s, tx, ty), p)``, with its bits: ``p @ (s·I)``
-    sums ``x·s`` and ``y·0``, which is ``x·s`` exactly."""
-    x = p[:, 0] * s
-    x += tx
-    y = p[:, 1] * s
-    y += ty
-    return x, y
-
-
 def apply(T: np.ndarray, p: np.ndarray) -> np.ndarray:
     """Apply a 3x3 similarity ``T`` to (N, 2) points."""
     return p @ T[:2, :2].T + T[:2, 2]
@@ -108,9 +98,10 @@ def conditioned_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[Any, .
     and pb, ``ca``, ``cb`` the :func:`conditioning` of each.
 
     The two sets are the rows of one (4, N) array, so that each step is one NumPy call for
-    both, with the bits of :func:`check_pair`, :func:`conditioning` and :func:`conditioned`
-    (the same sums in the same order; the scatter matrices of the collinearity test are one
-    product, whose rounding the test's margin covers whatever its order)."""
+    both, with the bits of :func:`check_pair` and :func:`conditioning` (the same sums in the
+    same order; the scatter matrices of the collinearity test are one product, whose rounding
+    the test's margin covers whatever its order). The coordinates are ``x·s + tx`` (``x·s``
+    is what ``apply(similarity(s, tx, ty), p)`` sums, ``x·s + y·0``)."""
     if _usable(Pa) and _usable(Pb) and Pa.shape[0] == Pb.shape[0] >= min_rows:
         P = np.concatenate((Pa.T, Pb.T))
         fast = bool(np.isfinite(P).all())
