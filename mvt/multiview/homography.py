@@ -10,19 +10,19 @@ import numpy as np
 from .._records import RecordArray
 from .._util import check_array, check_points, describe
 from ._estimate import (
+    _GUFUNCS,
+    apply_batch,
     check_how,
     check_pair,
-    conditioned,
-    conditioning,
+    conditioned_pair,
+    fit_conditioned,
     fit_each,
     inv,
+    normaliser_batch,
     ransac,
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
-    similarity,
-    solve,
-    solve_conditioned_batch,
 )
 
 __all__ = ["RansacResult", "homography", "homtrans", "invhomog", "check_matrix33"]
@@ -44,9 +44,11 @@ def check_matrix33(M: Any, func: str, name: str) -> np.ndarray:
     return arr
 
 
-def _design(xe: np.ndarray, ye: np.ndarray, xd: np.ndarray, yd: np.ndarray) -> np.ndarray:
-    """Two rows per correspondence of the homogeneous system A h = 0 (h = H row-major): (2N, 9),
+def _design(q: np.ndarray) -> np.ndarray:
+    """Two rows per correspondence of the homogeneous system A h = 0 (h = H row-major), from
+    the conditioned coordinates ``q`` (2, 3, N) of :func:`_estimate.conditioned_pair`: (2N, 9),
     Fortran-ordered, the layout LAPACK's QR works on."""
+    (xe, ye), (xd, yd) = q[0, :2], q[1, :2]
     A = np.zeros((9, 2 * len(xe)))
     A[0, 0::2], A[1, 0::2], A[2, 0::2] = xe, ye, 1.0
     nxe, nye = -xe, -ye
@@ -60,65 +62,81 @@ def _design(xe: np.ndarray, ye: np.ndarray, xd: np.ndarray, yd: np.ndarray) -> n
     return A.T
 
 
-def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
-    """:func:`_design` of each of a stack of samples (B, k, 2): (B, 2k, 9), C-ordered (the
-    stacked QR copies it)."""
-    B, k = pa.shape[:2]
-    A = np.zeros((B, k, 2, 9))
-    npa = -pa
-    A[:, :, 0, 0:2] = pa
-    A[:, :, 0, 2] = 1.0
-    A[:, :, 0, 6:8] = npa * pb[:, :, 0:1]  # -xe·xd, -ye·xd
-    A[:, :, 0, 8] = -pb[:, :, 0]
-    A[:, :, 1, 3:5] = pa
-    A[:, :, 1, 5] = 1.0
-    A[:, :, 1, 6:8] = npa * pb[:, :, 1:2]  # -xe·yd, -ye·yd
-    A[:, :, 1, 8] = -pb[:, :, 1]
-    return A.reshape(B, 2 * k, 9)
-
-
-def _fit(pa: np.ndarray, pb: np.ndarray, how: str, ca: tuple[float, float, float] | None = None,
+def _fit(pa: np.ndarray, pb: np.ndarray, how: str, q: np.ndarray | None = None,
+         ca: tuple[float, float, float] | None = None,
          cb: tuple[float, float, float] | None = None) -> np.ndarray:
-    """The fit on all of pa, pb; ``ca``, ``cb``: their conditioning when known."""
-    ca = conditioning(pa) if ca is None else ca
-    cb = conditioning(pb) if cb is None else cb
-    h = solve(_design(*conditioned(pa, *ca), *conditioned(pb, *cb)), how, "homography",
-              "homography")
-    H = inv(similarity(*cb)) @ h.reshape(3, 3) @ similarity(*ca)
-    return scale_unit33(H)
+    """The fit on all of pa, pb; ``q``, ``ca``, ``cb``: their conditioning when known. Four
+    points, the minimal case, are fitted by :func:`_fit_batch` (exact, whatever ``how``)."""
+    if len(pa) == 4:
+        H, ok = _fit_batch(pa[None], pb[None], how)
+        if not ok[0]:
+            raise ValueError("homography: the points do not determine a unique homography "
+                             "(degenerate configuration, e.g. three of four on one line)")
+        return H[0]
+    h, Ta, Tb = fit_conditioned(pa, pb, _design, how, "homography", "homography", q, ca, cb)
+    return scale_unit33(inv(Tb) @ h.reshape(3, 3) @ Ta)
 
 
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`_fit` of each of a stack of minimal samples (B, 4, 2), with the bits of
-    :func:`_fit`: the models (B, 3, 3) and a (B,) mask, False where :func:`_fit` raises."""
-    Ta, Tb, h, ok = solve_conditioned_batch(pa, pb, _design_batch, how)
-    H = inv(Tb) @ h.reshape(-1, 3, 3) @ Ta
+    """The homography of each of a stack of 4-point samples (B, 4, 2), exactly through its
+    points (so the same for every ``how``): the models (B, 3, 3) and a (B,) mask, False for a
+    sample with three points on one line (in either image) or nearly so.
+
+    In closed form, by projective bases: the conditioned homogeneous points ``x1..x4`` of a
+    set are ``M·e1, M·e2, M·e3, M·(1, 1, 1)`` for ``M = [x1 x2 x3]·diag(λ)``, ``λ = [x1 x2
+    x3]⁻¹ x4``, and H = Mb·Ma⁻¹ maps the first set's basis onto the second's. ``λᵢ`` is the
+    ratio of the areas of two triangles of the points (the one without point i and the one
+    without point 4): a sample is accepted where every ratio of those four areas exceeds
+    1e-10. One stacked 3x3 solve, inverse and product for all samples, where the SVD of each
+    9x9 system cost as much as OpenCV's whole RANSAC; the hypotheses move by rounding only,
+    and RANSAC's result, refitted on the consensus set, is the same."""
+    del how
+    B = len(pa)
+    both = np.concatenate([pa, pb])
+    T = normaliser_batch(both)
+    X = np.empty((2 * B, 3, 4))
+    X[:, :2] = np.swapaxes(apply_batch(T, both), 1, 2)
+    X[:, 2] = 1.0
+    with np.errstate(all="ignore"):  # a singular basis gives NaN, rejected below
+        if _GUFUNCS is not None:
+            lam = _GUFUNCS.solve1(X[:, :, :3], X[:, :, 3], signature="dd->d")
+        else:  # pragma: no cover - another NumPy
+            lam = np.linalg.solve(X[:, :, :3], X[:, :, 3:])[..., 0]
+        a = np.abs(lam)
+        good = np.minimum(a.min(axis=1), 1.0) > 1e-10 * np.maximum(a.max(axis=1), 1.0)
+        M = X[:, :, :3] * lam[:, None, :]
+        ok = good[:B] & good[B:]
+        M[:B][~ok] = np.eye(3)  # degenerate: any invertible stand-in, dropped by the mask
+        M[B:][~ok] = np.eye(3)
+        H = inv(T[B:]) @ (M[B:] @ inv(M[:B])) @ T[:B]
     return scale_unit33_batch(H), ok
 
 
 def _within(p: np.ndarray, H: np.ndarray, q: np.ndarray, thresh: float) -> np.ndarray:
     """(B, N) mask ``|homtrans(H[i], p) - q| <= thresh`` for a stack of homographies (B, 3, 3),
-    as the homtrans kernel and ``numpy.hypot`` decide it (NaN: outside).
+    as the homtrans kernel and ``numpy.hypot`` decide it (NaN: outside). With stacks of D
+    point sets p, q (D, N, 2) and of homographies (D, B, 3, 3), the (D, B, N) masks of each
+    set under its homographies (RANSAC's two directions in one pass: half the NumPy calls).
 
     The transfer has the bits of the kernel (each sum left to right, then the division). The
     distance ``hypot(u, v)`` (within an ulp of sqrt(u² + v²)) is computed only where
     ``u² + v²`` is within 1e-9 of ``thresh²``; elsewhere the squared distance, within a few
     ulps of the true one, decides the same way."""
-    x, y = p[:, 0], p[:, 1]
-    h = H[:, :, :, None]
-    s = h[:, 2, 0] * x
-    s += h[:, 2, 1] * y
-    s += h[:, 2, 2]
-    u = h[:, 0, 0] * x
-    u += h[:, 0, 1] * y
-    u += h[:, 0, 2]
+    x, y = p[..., None, :, 0], p[..., None, :, 1]
+    h = H[..., None]
+    s = h[..., 2, 0, :] * x
+    s += h[..., 2, 1, :] * y
+    s += h[..., 2, 2, :]
+    u = h[..., 0, 0, :] * x
+    u += h[..., 0, 1, :] * y
+    u += h[..., 0, 2, :]
     u /= s
-    u -= q[:, 0]
-    v = h[:, 1, 0] * x
-    v += h[:, 1, 1] * y
-    v += h[:, 1, 2]
+    u -= q[..., None, :, 0]
+    v = h[..., 1, 0, :] * x
+    v += h[..., 1, 1, :] * y
+    v += h[..., 1, 2, :]
     v /= s
-    v -= q[:, 1]
+    v -= q[..., None, :, 1]
     if not 1e-100 < thresh < 1e100:  # the squares would underflow or overflow
         return np.hypot(u, v) <= thresh
     d2 = np.multiply(u, u, out=s)
@@ -182,7 +200,9 @@ def homography(
     mean distance sqrt(2)), which makes the fit accurate at pixel scale; Release 2 solved the raw
     system. Release 2's 'lsq', 'svd' and 'pinv' fixed ``H[2, 2] = 1`` in pixel coordinates; in
     the conditioned coordinates the element fixed is the largest one of the 'eig' solution, so
-    the problem stays well posed. For exact data all methods give the same ``H``.
+    the problem stays well posed. For exact data all methods give the same ``H``; with exactly
+    four points (the minimal case, which RANSAC samples) ``H`` maps them exactly and is
+    computed in closed form (projective bases) whatever the method.
 
     References
     ----------
@@ -209,8 +229,8 @@ def homography(
     """
     how = check_how(how, "homography")
     if how != "ransac":
-        pa, pb, ca, cb = check_pair("homography", Pa, Pb, 4, conditions=True)
-        return _fit(pa, pb, how, ca, cb)
+        pa, pb, q, ca, cb = conditioned_pair("homography", Pa, Pb, 4)
+        return _fit(pa, pb, how, q, ca, cb)
     n_iter, th, how2 = ransac_args("homography", iter, thresh, how2)
     pa, pb = check_pair("homography", Pa, Pb, 4)
 
@@ -245,15 +265,16 @@ def homography(
     def fit_batch(idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return fit_each(lambda i: _fit_batch(pa[i], pb[i], how2), fit, idx)
 
+    forward_back, back_forward = np.stack([pa, pb]), np.stack([pb, pa])
+
     def inliers_batch(Hs: np.ndarray) -> np.ndarray:
         try:
             His = inv(Hs)
         except np.linalg.LinAlgError:  # one of them singular: each alone
             return np.array([np.all(errors(H) <= th, axis=1) for H in Hs])
         with np.errstate(all="ignore"):
-            ok = _within(pa, Hs, pb, th)
-            ok &= _within(pb, His, pa, th)
-        return ok
+            ok = _within(forward_back, np.stack([Hs, His]), back_forward, th)
+        return ok[0] & ok[1]
 
     H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng, fit_batch,
                         inliers_batch)
