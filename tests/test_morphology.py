@@ -532,6 +532,53 @@ def test_irank_network_in_bands_and_threads(backend, dtype, shape, monkeypatch):
         mvt.set_num_threads(previous)
 
 
+def median5_by_sorting(im, edge):
+    """The 5x5 median by sorting every window (np.pad's 'edge' and 'wrap' are irank's 'border'
+    and 'wrap', also on images smaller than the window)."""
+    p = im if edge == "trim" else np.pad(im, 2, mode="edge" if edge == "border" else "wrap")
+    win = np.lib.stride_tricks.sliding_window_view(p, (5, 5))
+    return np.sort(win.reshape(win.shape[:2] + (25,)), axis=-1)[..., 12]
+
+
+@pytest.mark.parametrize("edge", ["border", "trim", "wrap"])
+def test_irank_median5_odd_sizes(backend, edge):
+    # _rank.median5 works in tiles of 256 output columns; the tiles that reach past an image
+    # edge read strips made by the wrapper: widths around the tile (and strip) boundaries,
+    # 1-row and 1-column images, images smaller than the window, views that are not
+    # C-contiguous, and bool images
+    assert rank.uses_median5(parse_se(np.ones((5, 5)), "irank"), 13, np.dtype(np.uint8), edge)
+    shapes = [(1, 1), (1, 9), (9, 1), (3, 4), (5, 5), (6, 255), (5, 256), (4, 257), (3, 258),
+              (5, 259), (6, 260), (2, 261), (3, 262), (4, 511), (3, 513), (2, 515), (3, 770)]
+    if backend == "python":  # a Python loop over every sample of every tile
+        shapes = [(1, 1), (9, 1), (3, 4), (5, 260), (2, 261)]
+    rng = np.random.default_rng(27)
+    for h, w in shapes:
+        if edge == "trim" and (h < 5 or w < 5):
+            continue
+        for values in (256, 3):  # ties half of the time
+            im = rng.integers(0, values, (h, w)).astype(np.uint8)
+            got = _irank(im, 13, np.ones((5, 5)), 256, edge, backend)
+            np.testing.assert_array_equal(got, median5_by_sorting(im, edge),
+                                          err_msg=f"{(h, w)} {edge}")
+    big = rng.integers(0, 256, (12, 600)).astype(np.uint8)
+    for view in (big[::2, ::-1], np.asfortranarray(big), big[1:, 3:]):
+        np.testing.assert_array_equal(_irank(view, 13, np.ones((5, 5)), 256, edge, backend),
+                                      median5_by_sorting(view, edge))
+    b = big[:, :300] > 128
+    got = _irank(b, 13, np.ones((5, 5)), 256, edge, backend)
+    assert got.dtype == np.bool_
+    np.testing.assert_array_equal(got, median5_by_sorting(b, edge))
+
+
+def test_median5_layout_agrees_with_the_kernel():
+    # the wrapper sizes median5's strips and work array from constants of its own
+    from mvt._kernels import _rank_np, load
+
+    src = load("_rank", "python")
+    assert (rank._M5_TILE, rank._M5_WORK) == (src._TW, src._NROWS * src._ST)
+    assert _rank_np._TW == src._TW
+
+
 def test_irank_network_and_histogram_agree_on_an_image(backend):
     # the 5x5 median of a real image both ways: edge 'none' takes the histogram, 'border' the
     # network, and away from the border the two edge modes agree

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-__all__ = ["rank_runs", "select_net"]
+__all__ = ["median5", "rank_runs", "select_net"]
 
 # samples sorted at once by rank_runs' general path (int32: 16 MiB)
 _SORT_BLOCK = 1 << 22
@@ -93,3 +93,30 @@ def select_net(a: np.ndarray, rowmap: np.ndarray, left: np.ndarray, right: np.nd
         else:
             u[...] = t[s, :, sh:sh + length]
     out[:] = t[int(top), :, :wout]
+
+
+_TW = 256  # as mvt._kernels._rank (tools/gen_median5.py)
+
+
+def median5(a: np.ndarray, rowmap: np.ndarray, nl: int, strips: np.ndarray, t: np.ndarray,
+            out: np.ndarray) -> None:
+    """``out`` = the 5x5 median of the padded image, as ``_rank.median5``: per tile of ``_TW``
+    output columns (read from ``a`` or from ``strips`` as there), the columns of 5 sorted, then
+    sorted pairs of neighbouring columns, sorted triples (pair x and column x + 2), and the
+    13th of triple x and pair x + 3. ``t`` is not used."""
+    h, w = a.shape
+    hout, wout = out.shape
+    s = 0
+    for c0 in range(0, wout, _TW):
+        if nl <= c0 <= w + nl - _TW - 4:
+            tile = a[:, c0 - nl:c0 - nl + _TW + 4]
+        else:
+            tile = strips[s * h:(s + 1) * h]
+            s += 1
+        n = min(_TW, wout - c0)
+        rows = tile[np.maximum(rowmap, 0)][:, :n + 4]
+        col = np.sort(np.stack([rows[k:k + hout] for k in range(5)], axis=-1), axis=-1)
+        pair = np.sort(np.concatenate([col[:, :-1], col[:, 1:]], axis=-1), axis=-1)
+        triple = np.sort(np.concatenate([pair[:, :n], col[:, 2:n + 2]], axis=-1), axis=-1)
+        both = np.sort(np.concatenate([triple, pair[:, 3:n + 3]], axis=-1), axis=-1)
+        out[:, c0:c0 + n] = both[..., 12]

@@ -38,6 +38,12 @@ _NETWORK_MAX = 5
 # ns, for run_bands (measured here, 2048x2048 uint8, the 5x5 median's 98 instructions: ~11 ms of
 # thread time on one thread, AVX2)
 _NET_NS_PER_INSTRUCTION = 0.028
+# _rank.median5's tile width, and its work array (_NROWS * _ST bytes): as in mvt/_kernels/_rank.py
+# (tools/gen_median5.py writes both; tests/test_morphology.py checks that they agree)
+_M5_TILE = 256
+_M5_WORK = 26 * 320
+# its time per output pixel, ns (2048x2048, one thread, AVX2; run_bands)
+_M5_NS_PER_PIXEL = 1.5
 
 
 def uses_network(se: SE, edge: str) -> bool:
@@ -62,7 +68,9 @@ def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str |
     else:
         values, inverse = np.unique(plane, return_inverse=True)
         work, nbins = inverse.reshape(plane.shape).astype(np.int32), max(int(values.size), 1)
-    if uses_network(se, edge):
+    if uses_median5(se, order, work.dtype, edge):
+        out = _median5(k, np.ascontiguousarray(work), se, edge, hout, wout)
+    elif uses_network(se, edge):
         # min/max only: exact for every dtype (floats are ranked as the indices, which is
         # faster than ranking doubles: four times the bytes per pass)
         prog, nrows, top = program(*se.shape, order - 1)
@@ -87,6 +95,39 @@ def _rank_plane(plane: np.ndarray, se: SE, order: int, edge: str, backend: str |
     if values is not None:
         return values[out]
     return out.astype(np.uint8).view(np.bool_) if dt.kind == "b" else out.astype(dt, copy=False)
+
+
+def uses_median5(se: SE, order: int, dtype: np.dtype, edge: str) -> bool:
+    """Whether irank takes ``_rank.median5`` (the 5x5 median of a uint8 or bool image)."""
+    return (se.is_rectangle and se.shape == (5, 5) and order == 13 and dtype == np.uint8
+            and edge != "none")
+
+
+def _median5(k: Any, work: np.ndarray, se: SE, edge: str, hout: int, wout: int) -> np.ndarray:
+    """The 5x5 median by ``mvt._kernels._rank.median5``, in bands of output rows."""
+    from .._kernels import run_bands
+
+    rowmap, left, right = pad_maps(work.shape, se, edge)
+    h, w = work.shape
+    nl = left.size
+    nr = right.size
+    # the tiles that reach past an image edge read their padded columns from strips made here
+    # (copies of column slices: np.take of the same columns took longer than the kernel)
+    tiles = [c0 for c0 in range(0, wout, _M5_TILE) if not nl <= c0 <= w + nl - _M5_TILE - 4]
+    strip_rows = np.zeros((max(len(tiles), 1) * h, _M5_TILE + 4), np.uint8)
+    for i, c0 in enumerate(tiles):
+        strip = strip_rows[i * h:(i + 1) * h]
+        j0, j1 = max(c0, nl), min(c0 + _M5_TILE + 4, nl + w)
+        strip[:, j0 - c0:j1 - c0] = work[:, j0 - nl:j1 - nl]
+        for j in range(c0, min(nl, c0 + _M5_TILE + 4)):
+            strip[:, j - c0] = work[:, left[j]]
+        for j in range(max(c0, nl + w), min(nl + w + nr, c0 + _M5_TILE + 4)):
+            strip[:, j - c0] = work[:, right[j - nl - w]]
+    out = np.empty((hout, wout), np.uint8)
+    run_bands(lambda y0, y1: k.median5(work, rowmap[y0:y1 + 4], nl, strip_rows,
+                                       _aligned(_M5_WORK, np.dtype(np.uint8)), out[y0:y1]),
+              hout, wout, _M5_NS_PER_PIXEL)
+    return out
 
 
 def _work_layout(wp: int, dtype: np.dtype) -> tuple[int, int]:
