@@ -59,6 +59,13 @@ def _min_tree(terms: list[str]) -> str:
     return f"np.minimum({_min_tree(terms[:h])}, {_min_tree(terms[h:])})"
 
 
+def _assign(f: object, targets: list[str], exprs: list[str]) -> None:
+    # one tuple assignment: every output is computed before any is stored, so that gcc can
+    # merge their common sub-expressions (a uint8 store may alias anything, so after one the
+    # loads, and what is computed from them, are done again: 181 instead of 108 min/max)
+    f(f"        {', '.join(targets)} = {', '.join(exprs)}")  # type: ignore[operator]
+
+
 def _row(r: int, shift: int = 0) -> str:
     return f"t[{r * ST + shift} + x]"
 
@@ -76,24 +83,21 @@ def generate() -> str:
         f(f"    r{k} = a[max(i{k}, 0)]")
     f("    o = max(off, 0)")
     f(f"    for x in range({TW + 4}):")
-    for k, e in enumerate(_sorted([f"r{k}[o + x]" for k in range(5)])):
-        f(f"        {_row(S + k)} = {e}")
+    _assign(f, [_row(S + k) for k in range(5)], _sorted([f"r{k}[o + x]" for k in range(5)]))
     f("")
     f("")
     f("def _m5_merge_pairs(t):")
     f('    """Work rows 5-14 = columns x and x + 1 merged (10 sorted)."""')
     f(f"    for x in range({TW + 3}):")
     pair = _merged([_row(S + k) for k in range(5)], [_row(S + k, 1) for k in range(5)])
-    for r, e in enumerate(pair):
-        f(f"        {_row(P + r)} = {e}")
+    _assign(f, [_row(P + r) for r in range(10)], pair)
     f("")
     f("")
     f("def _m5_merge_triples(t):")
     f('    """Work rows 15-25 = ranks 2 .. 12 of columns x, x + 1, x + 2 merged (15)."""')
     f(f"    for x in range({TW}):")
     triple = _merged([_row(P + k) for k in range(10)], [_row(S + k, 2) for k in range(5)])
-    for i, e in enumerate(triple[2:13]):
-        f(f"        {_row(T + i)} = {e}")
+    _assign(f, [_row(T + i) for i in range(11)], triple[2:13])
     f("")
     f("")
     f("def _m5_select(t, orow, c0, n):")

@@ -20,6 +20,7 @@ IEEE Trans. ASSP 27(1), 1979, pp. 13-18.
 
 from __future__ import annotations
 
+import logging
 import os
 from typing import Any
 
@@ -180,7 +181,7 @@ def _irank(im: Any, order: Any, se: Any, nbins: Any = 256, edge: Any = "border",
         raise ValueError(f"{func}: argument 'order' must be <= {s.total}, the number of "
                          f"elements > 0 in 'se', got {order}")
     check_no_nan(im, func)
-    if im.size:
+    if im.size and log.isEnabledFor(logging.DEBUG):  # two passes over the image otherwise
         log.debug("irank: image pixel values: %f to %f", float(np.min(im)), float(np.max(im)))
     log.debug("irank: %d non-zero mask elements", s.total)
     return per_plane(im, lambda plane: _rank_plane(plane, s, order, edge, backend, func))
