@@ -19,7 +19,9 @@ out.shape[1] + m - 1)``; every run (i, j0, L) inside the window; every sample no
 
 Small full rectangles (irank's 3x3 and 5x5 medians) take ``select_net`` instead: a selection
 network, held as data (``mvt.morphology._network`` builds it), run on whole rows so that every
-compare-exchange is one vectorised pass over a row. See that function.
+compare-exchange is one vectorised pass over a row. See that function. The 5x5 median of a
+uint8 image takes ``median5``: the same kind of network in four stages whose values stay in
+vector registers (its stage functions are written by ``tools/gen_median5.py``).
 """
 
 #pythran export rank_runs(uint8[:,:] order(C), int64[:,:] order(C), int, int, int, int, int, uint8[:,:] order(C))  # noqa: E501

@@ -9,7 +9,9 @@ mapped back, so every result is one of the input pixel values.
 
 Full rectangles up to 5 x 5 (the usual 3x3 and 5x5 medians), with any edge mode but 'none',
 take a selection network instead (``mvt.morphology._network``): no branch on the data, every
-compare-exchange a vectorised pass over an image row.
+compare-exchange a vectorised pass over an image row. The 5x5 median of a uint8 (or bool) image
+takes ``mvt._kernels._rank.median5``, the same kind of network with its stages kept in vector
+registers (about 2.8x faster at 2048x2048).
 
 References
 ----------
