@@ -45,8 +45,8 @@ _NET_NS_PER_INSTRUCTION = 0.028
 # (tools/gen_median5.py writes both; tests/test_morphology.py checks that they agree)
 _M5_TILE = 256
 _M5_WORK = 26 * 320
-# its time per output pixel, ns (2048x2048, one thread, AVX2; run_bands)
-_M5_NS_PER_PIXEL = 1.5
+# its time per output pixel, ns (2048x2048: 3.5 ms of thread time, one thread, AVX2; run_bands)
+_M5_NS_PER_PIXEL = 0.9
 
 
 def uses_network(se: SE, edge: str) -> bool:
