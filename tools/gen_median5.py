@@ -1,0 +1,128 @@
+"""Write the generated part of ``mvt/_kernels/_rank.py``: the 5x5 median's four stages.
+
+Run from the repository root: ``python tools/gen_median5.py`` rewrites the block between the
+``# BEGIN generated`` and ``# END generated`` lines of ``mvt/_kernels/_rank.py`` (and
+``--check`` only says whether it is up to date).
+
+Each stage is one loop over a tile of ``TW`` output columns; each of its outputs is ONE nested
+``np.minimum``/``np.maximum`` expression of the stage's loads, the compare-exchanges of a
+Batcher network (``mvt.morphology._network``) substituted symbolically. Why so: with pythran
+0.19 a chain of local variables (``u = min(a, b)`` ...) makes g++'s front end time grow
+exponentially with its length (20 compare-exchanges: 40 s), and so does a function that stores
+several stages into one array (the stored types are combined); nested expressions in one helper
+function per stage compile in seconds, and gcc's value numbering merges the repeated
+sub-expressions again (the AVX2 build has ~100 ``vpminub``/``vpmaxub`` on ymm registers per
+tile loop nest). Row offsets are literals (the stride ``ST``), so gcc knows that a stage's stores
+never overlap its loads and vectorises without run-time alias checks.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from mvt.morphology._network import _merge, _sort  # noqa: E402
+
+TW = 256  # output columns per tile
+ST = -(-(TW + 4) // 64) * 64  # work-row stride, bytes: 64-byte aligned rows
+S, P, T = 0, 5, 15  # first work row of: sorted columns (5), pairs (10), triples (11)
+NROWS = T + 11
+
+
+def _run(ops: list[tuple[int, int]], exprs: dict[int, str]) -> dict[int, str]:
+    e = dict(exprs)
+    for lo, hi in ops:
+        a, b = e[lo], e[hi]
+        e[lo], e[hi] = f"np.minimum({a}, {b})", f"np.maximum({a}, {b})"
+    return e
+
+
+def _sorted(names: list[str]) -> list[str]:
+    ops, order = _sort(list(range(len(names))))
+    e = _run(ops, dict(enumerate(names)))
+    return [e[w] for w in order]
+
+
+def _merged(xs: list[str], ys: list[str]) -> list[str]:
+    ops, order = _merge(list(range(len(xs))), list(range(len(xs), len(xs) + len(ys))))
+    e = _run(ops, dict(enumerate(xs + ys)))
+    return [e[w] for w in order]
+
+
+def _min_tree(terms: list[str]) -> str:
+    if len(terms) == 1:
+        return terms[0]
+    h = len(terms) // 2
+    return f"np.minimum({_min_tree(terms[:h])}, {_min_tree(terms[h:])})"
+
+
+def _assign(f: object, targets: list[str], exprs: list[str]) -> None:
+    # one tuple assignment: every output is computed before any is stored, so that gcc can
+    # merge their common sub-expressions (a uint8 store may alias anything, so after one the
+    # loads, and what is computed from them, are done again: 181 instead of 108 min/max)
+    f(f"        {', '.join(targets)} = {', '.join(exprs)}")  # type: ignore[operator]
+
+
+def _row(r: int, shift: int = 0) -> str:
+    return f"t[{r * ST + shift} + x]"
+
+
+def generate() -> str:
+    out = [f"_TW = {TW}  # output columns per tile", f"_ST = {ST}  # work-row stride",
+           f"_NROWS = {NROWS}  # work rows", "", ""]
+
+    def f(line: str = "") -> None:
+        out.append(line + "  # noqa: E501" if len(line) > 99 else line)
+
+    f("def _m5_sort_columns(a, i0, i1, i2, i3, i4, off, t):")
+    f('    """Work rows 0-4 = columns off .. off + TW + 3 of rows i0 .. i4 of a, each sorted."""')
+    for k in range(5):
+        f(f"    r{k} = a[max(i{k}, 0)]")
+    f("    o = max(off, 0)")
+    f(f"    for x in range({TW + 4}):")
+    _assign(f, [_row(S + k) for k in range(5)], _sorted([f"r{k}[o + x]" for k in range(5)]))
+    f("")
+    f("")
+    f("def _m5_merge_pairs(t):")
+    f('    """Work rows 5-14 = columns x and x + 1 merged (10 sorted)."""')
+    f(f"    for x in range({TW + 3}):")
+    pair = _merged([_row(S + k) for k in range(5)], [_row(S + k, 1) for k in range(5)])
+    _assign(f, [_row(P + r) for r in range(10)], pair)
+    f("")
+    f("")
+    f("def _m5_merge_triples(t):")
+    f('    """Work rows 15-25 = ranks 2 .. 12 of columns x, x + 1, x + 2 merged (15)."""')
+    f(f"    for x in range({TW}):")
+    triple = _merged([_row(P + k) for k in range(10)], [_row(S + k, 2) for k in range(5)])
+    _assign(f, [_row(T + i) for i in range(11)], triple[2:13])
+    f("")
+    f("")
+    f("def _m5_select(t, orow, c0, n):")
+    f('    """orow[c0 + x] = the 13th of triple x (15 sorted) and pair x + 3 (10 sorted)."""')
+    f("    o = max(c0, 0)")
+    f("    for x in range(n):")
+    # the 13th smallest of sorted A (15) and B (10): min over j of max(A[12 - j], B[j - 1])
+    terms = [_row(T + 10)] + [f"np.maximum({_row(T + 10 - j)}, {_row(P + j - 1, 3)})"
+                              for j in range(1, 11)]
+    f(f"        orow[o + x] = {_min_tree(terms)}")
+    return "\n".join(out) + "\n"
+
+
+def main() -> int:
+    path = ROOT / "mvt" / "_kernels" / "_rank.py"
+    text = path.read_text()
+    begin, end = "# BEGIN generated by tools/gen_median5.py\n", "# END generated\n"
+    i, j = text.index(begin) + len(begin), text.index(end)
+    new = text[:i] + generate() + text[j:]
+    if "--check" in sys.argv:
+        print("up to date" if new == text else "out of date")
+        return 0 if new == text else 1
+    path.write_text(new)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
