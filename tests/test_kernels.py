@@ -176,3 +176,16 @@ def test_kcircle_even_width_is_off_centre_as_release2():
 def test_bad_arguments(call, exc, words):
     with pytest.raises(exc, match=words.replace("(", r"\(").replace(")", r"\)")):
         call()
+
+
+def test_median5_stages_are_generated_from_the_network():
+    # _rank.median5's stages are written by tools/gen_median5.py from the Batcher network;
+    # an edit by hand (or to the network) without regenerating fails here
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    r = subprocess.run([sys.executable, str(root / "tools" / "gen_median5.py"), "--check"],
+                       capture_output=True, text=True, cwd=root)
+    assert r.returncode == 0, r.stdout + r.stderr

@@ -18,6 +18,7 @@ never overlap its loads and vectorises without run-time alias checks.
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -120,7 +121,9 @@ def main() -> int:
     if "--check" in sys.argv:
         print("up to date" if new == text else "out of date")
         return 0 if new == text else 1
-    path.write_text(new)
+    tmp = path.with_suffix(".py.tmp")
+    tmp.write_text(new)
+    os.replace(tmp, path)  # atomic: an interrupted run leaves the old source whole
     return 0
 
 
