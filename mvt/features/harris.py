@@ -10,6 +10,7 @@ Conference, Manchester, pp. 147-151, 1988.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Any, NamedTuple
 
@@ -105,11 +106,24 @@ def _params(params: HarrisParams | None, kw: dict[str, Any]) -> HarrisParams:
 
 
 def _separable(k: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """``(kcol, krow)`` with ``k == outer(kcol, krow)`` if ``k`` has rank 1, else None."""
+    """``(kcol, krow)`` with ``k == outer(kcol, krow)`` if ``k`` has rank 1, else None.
+
+    The factors of a kernel already seen come from a cache (read-only arrays): the SVD was
+    ~40 us of every iharris call, which almost always passes the default ``deriv``."""
+    k = np.asarray(k, dtype=np.float64)
+    return _separable_cached(k.shape, k.tobytes())
+
+
+@functools.lru_cache(maxsize=16)
+def _separable_cached(shape: tuple[int, ...], data: bytes
+                      ) -> tuple[np.ndarray, np.ndarray] | None:
+    k = np.frombuffer(data, dtype=np.float64).reshape(shape)
     u, s, vt = np.linalg.svd(k)
     if s[0] == 0 or (s.size > 1 and s[1] > 1e-12 * s[0]):
         return None
-    return u[:, 0] * math.sqrt(s[0]), vt[0] * math.sqrt(s[0])
+    kc, kr = u[:, 0] * math.sqrt(s[0]), vt[0] * math.sqrt(s[0])
+    kc.flags.writeable = kr.flags.writeable = False
+    return kc, kr
 
 
 def _gradients(k: Any, im: np.ndarray, deriv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -237,7 +251,8 @@ class _NumpyKernels:
 def _harris(im: Any, p: HarrisParams, kern: Any) -> tuple[RecordArray, np.ndarray]:
     """iharris with the validated parameters ``p`` and the kernel module ``kern``."""
     img = check_image(im, "iharris", "im", min_size=1)
-    if not np.all(np.isfinite(img)):
+    # (an integer image is finite: no pass over it to say so)
+    if img.dtype.kind == "f" and not np.all(np.isfinite(img)):
         raise ValueError("iharris: argument 'im' contains NaN or infinite values")
     C, ix2, iy2, ixy = _strength(img, p, kern)
     return _select(kern, C, ix2, iy2, ixy, p), C
