@@ -130,30 +130,63 @@ def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
 #pythran export pyramid5(float64[:,:] order(C), float64[:], int, int, float64[:,:] order(C))
 #pythran export pyramid5(uint8[:,:] order(C), float64[:], int, int, float64[:,:] order(C))
 def pyramid5(im, k, yo0, yo1, out):
-    """``sepconv(im, k, k, 0, 2, ...)`` for a kernel of five taps (ipyramid's sigma = 1), output
-    rows ``yo0 <= yo < yo1`` of the whole result, all of whose five source rows ``2 yo - 2 ..
-    2 yo + 2`` lie inside the image; ``out`` holds the result's rows from ``yo0`` on. Each pass
-    sums its five taps in one expression, in sepconv's order and from the same +0.0, so the
-    results are the same to the bit; the column sums are stored once instead of twice, and
-    every tap reads the image row directly."""
-    w = im.shape[1]
+    """``sepconv(im, k, k, 0, 2, ...)`` for a kernel of five taps (ipyramid's sigma = 1): output
+    rows ``yo0 <= yo < yo1`` of the whole result into ``out`` (its rows from ``yo0`` on; any
+    values before, all overwritten).
+
+    Each image row is converted to float64 once, into a ring of five rows, with its even and
+    its odd samples apart, ``[0, im[r, 0::2], 0, 0, im[r, 1::2], 0...]``; a sixth ring row of
+    zeros stands for the rows outside the image. The column sums of one output row are then
+    one contiguous pass over that layout, and the decimated row pass reads the even and odd
+    sums at unit stride, the zeros placed where sepconv's buffer has its zero border. Each pass
+    sums its five taps in one expression, in sepconv's order and from the same +0.0 (a zero
+    row or border adds exactly nothing to a sum that is never -0.0), so the results are the
+    same to the bit. Against five u8 conversions per column sum and stride-2 loads in the row
+    pass (and sepconv for the border rows) before: the first level of a 2048x2048 uint8
+    image 4.2 -> 3.6 ms (one thread, AVX2); rows outside the image no longer need sepconv."""
+    h, w = im.shape
     wo = out.shape[1]
+    no = w // 2
     k0, k1, k2, k3, k4 = k[0], k[1], k[2], k[3], k[4]
-    buf = np.zeros(w + 4)   # two zeros each side: the row kernel's reach beyond the image
+    nb = 2 * wo + 3
+    # six ring rows one after the other in one 1-D array: the views below are then all of one
+    # kind (slices of a 1-D array), which keeps pythran's C++ smaller: with a 2-D ring and
+    # views of its row views this function alone took 30 s to compile by hand, now 14 s
+    ring = np.zeros(6 * nb)   # the zeros at 0, wo + 1, wo + 2 and after the odd samples stay
+    col = np.empty(nb)
+    last = -1                 # the last image row converted into the ring
     for yo in range(yo0, yo1):
-        y = max(2 * yo, 2)  # >= 2: the rows y - 2 .. y + 2 below are known to be >= 0
-        # 1-D row views: indexed im[y + 2, x] (an index not bounded by the loop), gcc found
-        # control flow in the loop and did not vectorise it
-        a0 = im[y + 2]
-        a1 = im[y + 1]
-        a2 = im[y]
-        a3 = im[y - 1]
-        a4 = im[y - 2]
-        for x in range(w):
-            buf[2 + x] = ((((0.0 + k0 * float(a0[x])) + k1 * float(a1[x])) + k2 * float(a2[x]))
-                          + k3 * float(a3[x])) + k4 * float(a4[x])
+        y = max(2 * yo, 0)
+        top = min(y + 2, h - 1)
+        for r in range(max(last + 1, y - 2, 0), top + 1):
+            # r % 5 written out (pythran 0.19's modulo bug, see sepconv)
+            d = max(r - 5 * (r // 5), 0) * nb
+            even = ring[d + 1:d + 1 + wo]
+            odd = ring[d + wo + 3:d + wo + 3 + no]
+            src = im[max(r, 0)]
+            for x in range(wo):
+                even[x] = float(src[2 * x])
+            for x in range(no):
+                odd[x] = float(src[2 * x + 1])
+        last = max(last, top)
+        # the ring rows of image rows y + 2, y + 1, .. y - 2 (sepconv's tap order), or row 5
+        s0 = 5 if y + 2 >= h else (y + 2) - 5 * ((y + 2) // 5)
+        s1 = 5 if y + 1 >= h else (y + 1) - 5 * ((y + 1) // 5)
+        s2 = y - 5 * (y // 5)
+        s3 = 5 if y < 1 else (y - 1) - 5 * ((y - 1) // 5)
+        s4 = 5 if y < 2 else (y - 2) - 5 * ((y - 2) // 5)
+        a0 = ring[max(s0, 0) * nb:max(s0, 0) * nb + nb]
+        a1 = ring[max(s1, 0) * nb:max(s1, 0) * nb + nb]
+        a2 = ring[max(s2, 0) * nb:max(s2, 0) * nb + nb]
+        a3 = ring[max(s3, 0) * nb:max(s3, 0) * nb + nb]
+        a4 = ring[max(s4, 0) * nb:max(s4, 0) * nb + nb]
+        for x in range(nb):
+            col[x] = ((((0.0 + k0 * a0[x]) + k1 * a1[x]) + k2 * a2[x]) + k3 * a3[x]) + k4 * a4[x]
+        # out[yo, xo] = sum_t k[t] * colsum[2 xo + 2 - t]: even sums at col[1 + j], odd ones
+        # at col[wo + 3 + j]
+        ev = col[0:nb]
+        od = col[wo + 2:nb]
         row = out[max(yo - yo0, 0)]
         for xo in range(wo):
-            q = 2 * xo
-            row[xo] = ((((0.0 + k0 * buf[q + 4]) + k1 * buf[q + 3]) + k2 * buf[q + 2])
-                       + k3 * buf[q + 1]) + k4 * buf[q]
+            row[xo] = ((((0.0 + k0 * ev[xo + 2]) + k1 * od[xo + 1]) + k2 * ev[xo + 1])
+                       + k3 * od[xo]) + k4 * ev[xo]

@@ -9,6 +9,8 @@ sums. The sums of each output value are made in the same order as the kernel's (
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 __all__ = ["pyramid5", "sepconv"]
@@ -69,6 +71,11 @@ def _band(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, st
 
 def pyramid5(im: np.ndarray, k: np.ndarray, yo0: int, yo1: int, out: np.ndarray) -> None:
     """``_sepconv.pyramid5``: output rows ``yo0:yo1`` of ``sepconv(im, k, k, 0, 2, ...)`` for a
-    five-tap ``k``, into ``out`` (zeros, the rows from ``yo0`` on); the compiled kernel makes
-    the same sums in the same order, so this is sepconv itself."""
-    sepconv(im, im[:0], k, k, 0, 2, yo0, out[:yo1 - yo0])
+    five-tap ``k``, into ``out`` (the rows from ``yo0`` on, whatever they held: all are
+    written); the compiled kernel makes the same sums in the same order, so this is sepconv
+    itself, called as the filters call it."""
+    from ..filters._conv import sepconv_band
+
+    band = out[:yo1 - yo0]
+    band[...] = 0.0   # sepconv adds into its output
+    sepconv_band(sys.modules[__name__], im, k, k, 0, 2, yo0, band)

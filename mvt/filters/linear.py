@@ -346,6 +346,7 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     if N is None:
         N = math.ceil(math.log2(max(im.shape[0], im.shape[1])))
     N = check_int(N, "ipyramid", "N", min=0)
+    from .._kernels import _MIN_BAND_NS as MIN_BAND_NS
     from .._kernels import load, run_bands
 
     kernel = load("_sepconv")
@@ -353,25 +354,28 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     source = kernel_input(im)   # uint8 and float64 as they are, others as exact float64
 
     def band(p: np.ndarray, q: np.ndarray, y0: int, y1: int) -> None:
-        # output rows y0:y1 of level q from plane p; with five taps (sigma = 1) the rows whose
-        # source rows are all inside the image go to pyramid5 (the same sums, a third faster)
-        a, b = max(y0, 1), min(y1, (p.shape[0] - 3) // 2 + 1)
-        if g.size != 5 or a >= b:
+        # output rows y0:y1 of level q from plane p; five taps (sigma = 1) go to pyramid5
+        # (the same sums as sepconv, to the bit, in a third of the time)
+        if g.size == 5:
+            kernel.pyramid5(p, g, y0, y1, q[y0:y1])
+        else:
             sepconv_band(kernel, p, g, g, 0, 2, y0, q[y0:y1])
-            return
-        if y0 < a:
-            sepconv_band(kernel, p, g, g, 0, 2, y0, q[y0:a])
-        kernel.pyramid5(p, g, a, b, q[a:b])
-        if b < y1:
-            sepconv_band(kernel, p, g, g, 0, 2, b, q[b:y1])
+
+    cost = sepconv_cost(g.size, g.size, 2)
 
     def levels(plane: np.ndarray) -> list[np.ndarray]:
-        # the kernel called directly: the small levels cost little more than their call
         out = []
         for _ in range(N):
-            level = new_image(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2), zero=True)
-            run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),
-                      *level.shape, sepconv_cost(g.size, g.size, 2))
+            # pyramid5 writes every value, sepconv adds into zeros
+            level = new_image(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2),
+                              zero=g.size != 5)
+            if level.size * cost < 2 * MIN_BAND_NS:
+                # what run_bands would do, without its calls: the small levels cost little
+                # more than the calls around them
+                band(plane, level, 0, level.shape[0])
+            else:
+                run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),
+                          *level.shape, cost)
             out.append(level)
             plane = level
         return out
