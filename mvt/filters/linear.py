@@ -353,10 +353,12 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     g = _gauss1d(sigma, "ipyramid")
     source = kernel_input(im)   # uint8 and float64 as they are, others as exact float64
 
+    five = g.size == 5
+
     def band(p: np.ndarray, q: np.ndarray, y0: int, y1: int) -> None:
         # output rows y0:y1 of level q from plane p; five taps (sigma = 1) go to pyramid5
-        # (the same sums as sepconv, to the bit, in a third of the time)
-        if g.size == 5:
+        # (the same sums as sepconv, to the bit, in less time)
+        if five:
             kernel.pyramid5(p, g, y0, y1, q[y0:y1])
         else:
             sepconv_band(kernel, p, g, g, 0, 2, y0, q[y0:y1])
@@ -366,14 +368,18 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     def levels(plane: np.ndarray) -> list[np.ndarray]:
         out = []
         for _ in range(N):
-            # pyramid5 writes every value, sepconv adds into zeros
-            level = new_image(((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2),
-                              zero=g.size != 5)
-            if level.size * cost < 2 * MIN_BAND_NS:
-                # what run_bands would do, without its calls: the small levels cost little
-                # more than the calls around them
-                band(plane, level, 0, level.shape[0])
+            shape = ((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2)
+            if shape[0] * shape[1] * cost < 2 * MIN_BAND_NS:
+                # one band, as run_bands would make, without the calls around it: the small
+                # levels cost little more than those (~10 levels of a 512x512 image)
+                if five:   # pyramid5 writes every value, sepconv adds into zeros
+                    level = np.empty(shape)
+                    kernel.pyramid5(plane, g, 0, shape[0], level)
+                else:
+                    level = np.zeros(shape)
+                    sepconv_band(kernel, plane, g, g, 0, 2, 0, level)
             else:
+                level = new_image(shape, zero=not five)
                 run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),
                           *level.shape, cost)
             out.append(level)
