@@ -290,19 +290,21 @@ def local_maxima(C, e, lower):
                     & (v > C[a, x + o2]) & (v > C[b, x + o0]) & (v > C[b, x + o2])
                     & (v > C[c, x + o0]) & (v > C[c, x + o1]) & (v > C[c, x + o2]))
             flag[x] = 1.0 if keep else 0.0
+        # room for a whole row of maxima, so that the scan below needs no branch: every pixel
+        # is written at the next place, which only a maximum keeps (a branch on each flag
+        # was 60 % of this function at 512x512, ~3 cycles a pixel)
+        if count + w > cap:
+            cap = 2 * cap + w + 1024
+            nr = np.zeros(cap, dtype=np.int64)
+            nc = np.zeros(cap, dtype=np.int64)
+            nr[:count] = rows[:count]
+            nc[:count] = cols[:count]
+            rows = nr
+            cols = nc
         for x in range(w):
-            if flag[x] != 0.0:
-                if count == cap:
-                    cap = 2 * cap + 1024
-                    nr = np.zeros(cap, dtype=np.int64)
-                    nc = np.zeros(cap, dtype=np.int64)
-                    nr[:count] = rows[:count]
-                    nc[:count] = cols[:count]
-                    rows = nr
-                    cols = nc
-                rows[count] = i
-                cols[count] = x + g
-                count += 1
+            rows[count] = i
+            cols[count] = x + g
+            count += 1 if flag[x] != 0.0 else 0
     return rows[:count].copy(), cols[:count].copy()
 
 
