@@ -19,6 +19,11 @@ Elsewhere only the minimum is implemented: a maximum is ``c - min(c - a)`` with 
 order-reversing map (``-0.0 - a`` for floats, ``max - a`` or ``-1 - a`` for integers), which
 ``min_runs`` applies to each row it reads and writes.
 
+Each minimum is the builtin ``min(b, a)``, which is ``a if a < b else b`` (so the same choice
+between -0.0 and 0.0 everywhere), nested in one expression per loop: the same loops written as
+conditional expressions assigned in turn took gcc 87 s of CPU and 0.57 GB for the baseline
+build, this form 23 s and 0.37 GB, with the same vector code.
+
 Every loop indexes with values it can show are non-negative (``max(i, 0)`` where an index comes
 from an array or an argument): otherwise pythran wraps negative indices and the C++ compiler
 does not vectorise the loop. Every array argument is C-contiguous (``order(C)``): pythran
@@ -103,11 +108,7 @@ def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh,
             s1 = max(plan[k, 2], 0)
             s2 = max(plan[k, 3], 0)
             for x in range(wp - plan[k, 4]):
-                u = red[s, x]
-                v = red[s, x + s1]
-                u = u if u < v else v
-                v = red[s, x + s2]
-                red[d, x] = u if u < v else v
+                red[d, x] = min(red[s, x + s2], min(red[s, x + s1], red[s, x]))
         if r < n - 1:
             continue
         y = max(r - n + 1, 0)
@@ -122,11 +123,7 @@ def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh,
             i2 = max(((y + runs[k2, 0]) % n) * nh + runs[k2, 2], 0)
             o2 = max(runs[k2, 1], 0)
             for x in range(wout):
-                u = red[i0, x + o0]
-                v = red[i1, x + o1]
-                u = u if u < v else v
-                v = red[i2, x + o2]
-                out[y, x] = u if u < v else v
+                out[y, x] = min(red[i2, x + o2], min(red[i1, x + o1], red[i0, x + o0]))
             k = 3
         while k < nrun:
             i1 = max(((y + runs[k, 0]) % n) * nh + runs[k, 2], 0)
@@ -135,11 +132,7 @@ def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh,
             i2 = max(((y + runs[k2, 0]) % n) * nh + runs[k2, 2], 0)
             o2 = max(runs[k2, 1], 0)
             for x in range(wout):
-                u = out[y, x]
-                v = red[i1, x + o1]
-                u = v if v < u else u
-                v = red[i2, x + o2]
-                out[y, x] = u if u < v else v
+                out[y, x] = min(red[i2, x + o2], min(out[y, x], red[i1, x + o1]))
             k += 2
         if rev_out:
             for x in range(wout):
@@ -156,8 +149,7 @@ def min_cols(a, n, out):
                 out[y, x] = a[y, x]
             for k in range(1, n):
                 for x in range(w):
-                    v = a[y + k, x]
-                    out[y, x] = v if v < out[y, x] else out[y, x]
+                    out[y, x] = min(out[y, x], a[y + k, x])
         return
     g = np.empty((ha, w), a.dtype)
     h = np.empty((ha, w), a.dtype)
@@ -167,19 +159,15 @@ def min_cols(a, n, out):
             g[b0, x] = a[b0, x]
         for y in range(b0 + 1, b1):
             for x in range(w):
-                v = a[y, x]
-                g[y, x] = v if v < g[y - 1, x] else g[y - 1, x]
+                g[y, x] = min(g[y - 1, x], a[y, x])
         for x in range(w):
             h[b1 - 1, x] = a[b1 - 1, x]
         for y in range(b1 - 2, b0 - 1, -1):
             for x in range(w):
-                v = a[y, x]
-                h[y, x] = v if v < h[y + 1, x] else h[y + 1, x]
+                h[y, x] = min(h[y + 1, x], a[y, x])
     for y in range(hout):
         for x in range(w):
-            u = h[y, x]
-            v = g[y + n - 1, x]
-            out[y, x] = v if v < u else u
+            out[y, x] = min(h[y, x], g[y + n - 1, x])
 
 
 def _row_sum(a, r, L, g, h, o):
