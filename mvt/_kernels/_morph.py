@@ -19,10 +19,12 @@ Elsewhere only the minimum is implemented: a maximum is ``c - min(c - a)`` with 
 order-reversing map (``-0.0 - a`` for floats, ``max - a`` or ``-1 - a`` for integers), which
 ``min_runs`` applies to each row it reads and writes.
 
-Each minimum is the builtin ``min(b, a)``, which is ``a if a < b else b`` (so the same choice
-between -0.0 and 0.0 everywhere), nested in one expression per loop: the same loops written as
-conditional expressions assigned in turn took gcc 87 s of CPU and 0.57 GB for the baseline
-build, this form 23 s and 0.37 GB, with the same vector code.
+The gathers of ``min_runs`` and every loop of ``min_cols`` take their minima with the builtin
+``min(b, a)``, which is ``a if a < b else b`` (so the same choice between -0.0 and 0.0 as
+before), nested in one expression: written as conditional expressions assigned in turn, as
+the row steps of ``min_runs`` still are, they took gcc most of its 87 s of CPU (0.57 GB) per
+build; now 30-34 s (0.45 GB). The row steps keep that form because in the builtin form gcc
+vectorised them alike but the uint8 function ran 6-10 % slower (a 7x7 disc at 2048x2048).
 
 Every loop indexes with values it can show are non-negative (``max(i, 0)`` where an index comes
 from an array or an argument): otherwise pythran wraps negative indices and the C++ compiler
@@ -107,8 +109,12 @@ def min_runs(a, rowmap, left, right, fill, rev_in, rev_out, acc, plan, runs, nh,
             s = max(b + plan[k, 1], 0)
             s1 = max(plan[k, 2], 0)
             s2 = max(plan[k, 3], 0)
-            for x in range(wp - plan[k, 4]):
-                red[d, x] = min(red[s, x + s2], min(red[s, x + s1], red[s, x]))
+            for x in range(wp - plan[k, 4]):    # not builtin min: see the module docstring
+                u = red[s, x]
+                v = red[s, x + s1]
+                u = u if u < v else v
+                v = red[s, x + s2]
+                red[d, x] = u if u < v else v
         if r < n - 1:
             continue
         y = max(r - n + 1, 0)
