@@ -8,6 +8,12 @@ intermediate. The wrapper passes a C-contiguous image with H, W >= 1, the two 1-
 ``ks`` (smoothing) and ``kd`` (difference) of one odd length, the band of rows ``0 <= y0 <= y1
 <= H`` to compute, and ``out``, float64 zeros of the image's shape allocated by NumPy (huge
 pages).
+
+Compile time: pythran types a variable by every expression assigned to it anywhere in the
+function, and g++ instantiates those chains of types; a name used in both the gradients and the
+suppression (``t``, ``c0``, ``yc`` had been) ties the two chains together. With distinct names
+the AVX2 build took 64 s of CPU instead of 95 (g++ spends ~87 % of it in template
+instantiation, not in optimisation), with the same code.
 """
 
 import numpy as np
@@ -54,24 +60,24 @@ def edges(im, ks, kd, y0, y1, out):
                 cs[x + r] = c0 * float(im[y, x])
                 cd[x + r] = 0.0
             for t in range(0, r, 2):
-                ya = min(max(y + r - t, 0), h - 1)
-                yb = max(y - r + t, 0)
+                ra = min(max(y + r - t, 0), h - 1)
+                rb = max(y - r + t, 0)
                 if t + 2 <= r:
-                    yc = min(max(y + r - t - 1, 0), h - 1)
-                    yd = max(y - r + t + 1, 0)
+                    rc = min(max(y + r - t - 1, 0), h - 1)
+                    rd = max(y - r + t + 1, 0)
                     a0, a1, b0, b1 = ks[t], ks[t + 1], kd[t], kd[t + 1]
                     for x in range(w):
-                        pa = float(im[ya, x])
-                        pb = float(im[yb, x])
-                        pc = float(im[yc, x])
-                        pd = float(im[yd, x])
+                        pa = float(im[ra, x])
+                        pb = float(im[rb, x])
+                        pc = float(im[rc, x])
+                        pd = float(im[rd, x])
                         cs[x + r] = (cs[x + r] + a0 * (pa + pb)) + a1 * (pc + pd)
                         cd[x + r] = (cd[x + r] + b0 * (pa - pb)) + b1 * (pc - pd)
                 else:
                     a0, b0 = ks[t], kd[t]
                     for x in range(w):
-                        pa = float(im[ya, x])
-                        pb = float(im[yb, x])
+                        pa = float(im[ra, x])
+                        pb = float(im[rb, x])
                         cs[x + r] += a0 * (pa + pb)
                         cd[x + r] += b0 * (pa - pb)
             for x in range(r):   # replicate the border
@@ -109,6 +115,7 @@ def edges(im, ks, kd, y0, y1, out):
         ju = (yc + 2) % 3
         jc = yc % 3
         jl = (yc + 1) % 3
+        # names distinct from the gradients' (module docstring: compile time)
         for c in range(1, w - 1):
             m = mg[jc, c]
             dx = gx[jc, c]
@@ -116,8 +123,8 @@ def edges(im, ks, kd, y0, y1, out):
             u0 = mg[ju, c - 1]
             u1 = mg[ju, c]
             u2 = mg[ju, c + 1]
-            c0 = mg[jc, c - 1]
-            c2 = mg[jc, c + 1]
+            m0 = mg[jc, c - 1]
+            m2 = mg[jc, c + 1]
             l0 = mg[jl, c - 1]
             l1 = mg[jl, c]
             l2 = mg[jl, c + 1]
@@ -132,15 +139,15 @@ def edges(im, ks, kd, y0, y1, out):
             nd = 1.0 - fd
             fh = 1.0 * (ax >= ay)     # nearer the x axis: interpolate along the column
             nh = 1.0 - fh
-            au = fh * (fr * c2 + nr * c0) + nh * (fd * l1 + nd * u1)
-            ad = fh * (fr * c0 + nr * c2) + nh * (fd * u1 + nd * l1)
+            au = fh * (fr * m2 + nr * m0) + nh * (fd * l1 + nd * u1)
+            ad = fh * (fr * m0 + nr * m2) + nh * (fd * u1 + nd * l1)
             du = fd * (fr * l2 + nr * l0) + nd * (fr * u2 + nr * u0)
             dd = fd * (fr * u0 + nr * u2) + nd * (fr * l0 + nr * l2)
-            # t = ay / ax or ax / ay; a pixel with max(ax, ay) < 1e-200 has mag 0 (ax**2 and
-            # ay**2 underflow) and is not kept, whatever t is
-            t = min(ax, ay) / max(ax, ay, 1e-200)
-            up = (1.0 - t) * au + t * du
-            dn = (1.0 - t) * ad + t * dd
+            # f = ay / ax or ax / ay; a pixel with max(ax, ay) < 1e-200 has mag 0 (ax**2 and
+            # ay**2 underflow) and is not kept, whatever f is
+            f = min(ax, ay) / max(ax, ay, 1e-200)
+            up = (1.0 - f) * au + f * du
+            dn = (1.0 - f) * ad + f * dd
             keep = (m > 0.0) & (m >= up) & (m > dn)   # &, not and: no branch
             v = m if keep else 0.0
             out[yc, c] = v
