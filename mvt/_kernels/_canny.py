@@ -10,10 +10,10 @@ intermediate. The wrapper passes a C-contiguous image with H, W >= 1, the two 1-
 pages).
 
 Compile time: pythran types a variable by every expression assigned to it anywhere in the
-function, and g++ instantiates those chains of types; a name used in both the gradients and the
-suppression (``t``, ``c0``, ``yc`` had been) ties the two chains together. With distinct names
-the AVX2 build took 64 s of CPU instead of 95 (g++ spends ~87 % of it in template
-instantiation, not in optimisation), with the same code.
+function, and g++ spends most of the build instantiating those chains of types (48 of 56 s
+for the uint8 ``edges`` alone), not optimising. Names used in both the gradients and the
+suppression (``t``, ``c0``, ``yc`` had been) tie the two chains together; distinct names save
+only ~4 % (AVX2 build 54.2 -> 52.1 s on an idle machine). See mvt/_kernels/README.md.
 """
 
 import numpy as np
