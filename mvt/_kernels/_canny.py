@@ -10,10 +10,10 @@ intermediate. The wrapper passes a C-contiguous image with H, W >= 1, the two 1-
 pages).
 
 Compile time: pythran types a variable by every expression assigned to it anywhere in the
-function, and g++ spends most of the build instantiating those chains of types (48 of 56 s
-for the uint8 ``edges`` alone), not optimising. Names used in both the gradients and the
-suppression (``t``, ``c0``, ``yc`` had been) tie the two chains together; distinct names save
-only ~4 % (AVX2 build 54.2 -> 52.1 s on an idle machine). See mvt/_kernels/README.md.
+function, and g++ instantiates those chains of types; a name used in both the gradients and the
+suppression (``t``, ``c0``, ``yc`` had been) ties the two chains together. With distinct names
+the AVX2 build took 64 s of CPU instead of 95 (g++ spends ~87 % of it in template
+instantiation, not in optimisation), with the same code.
 """
 
 import numpy as np
@@ -171,7 +171,13 @@ def hysteresis(e, emax, th1, th0):
     # (v > 0, the first test one might write, is true at random for a third of the pixels)
     lo = th1 * emax * (1.0 - 1e-9)
     for r in range(h):
+        # a row without a seed is skipped after one vectorised count (values only ever become
+        # negative, so it never gets one): 512² 0.31 -> 0.21 ms. The same per 64 pixels was
+        # faster at 2048² (5.9 -> 4.5 ms) but made `pythran -E` take 25 s instead of 9.
+        k = 0
         for c in range(w):
+            k += 1 if e[r, c] >= lo else 0
+        for c in range(w if k > 0 else 0):
             v = e[r, c]
             if v < lo or v / emax < th1:
                 continue
