@@ -107,6 +107,12 @@ def _time_call(call: _Call, number: int, clock: Callable[[], float]) -> float:
             restore()
 
 
+# OpenCV on its default threads: its pool's threads go on spinning after a call, and slowed the
+# next implementation in turn by ~20 % (iopen 5x5 2048 uint8: mvt 1.58 against mvt-1t 1.29 ms
+# for the same one-band call, 1.32 against 1.31 without it). No ratio uses it.
+_SEQUENTIAL = ("cv2",)
+
+
 def alternate(estimates: Mapping[tuple[str, str], float], budget_s: float = 1.5,
               min_rounds: int = 3, max_rounds: int = 31, near: float = 3.0,
               clock: Callable[[], float] = time.perf_counter,
@@ -120,7 +126,8 @@ def alternate(estimates: Mapping[tuple[str, str], float], budget_s: float = 1.5,
     each implementation once (the starting one rotating from round to round), so a drift
     touches all of them alike. Only the implementations within a factor ``near`` of mvt's time
     (``estimates``: pytest-benchmark's medians) take part: a ratio far from 1 is not changed by
-    drift enough to matter, and the slow ones would leave few rounds for the rest. A group is
+    drift enough to matter, and the slow ones would leave few rounds for the rest; nor does
+    OpenCV on its default threads (``"cv2"``, see ``_SEQUENTIAL``). A group is
     given ``budget_s`` over the estimated time of one round rounds, between ``min_rounds`` and
     ``max_rounds``; a call of under 0.2 ms is repeated within one timing so that the clock's
     resolution and overhead do not count.
@@ -128,7 +135,8 @@ def alternate(estimates: Mapping[tuple[str, str], float], budget_s: float = 1.5,
     calls = _CALLS if calls is None else calls
     groups: dict[str, list[str]] = {}
     for group, lib in calls:
-        groups.setdefault(group, []).append(lib)
+        if lib not in _SEQUENTIAL:
+            groups.setdefault(group, []).append(lib)
     out: dict[tuple[str, str], tuple[float, int]] = {}
     for group in sorted(groups):
         est = {lib: estimates.get((group, lib)) for lib in groups[group]}

@@ -165,14 +165,15 @@ def test_alternate_interleaves_so_drift_cancels():
     from benchmarks import common as C
 
     order, now = [], [0.0]
-    costs = {"mvt-1t": 2e-3, "cv2-1t": 1e-3, "scipy": 1e-1}
+    costs = {"mvt-1t": 2e-3, "cv2-1t": 1e-3, "scipy": 1e-1, "cv2": 1e-3}
     calls = {("g", lib): C._Call(_fake(lib, c, order, now), (), {}, None)
              for lib, c in costs.items()}
     got = C.alternate({("g", lib): c for lib, c in costs.items()}, budget_s=0.061, calls=calls,
                       clock=lambda: now[0])
-    # SciPy is 50x slower than mvt: left to pytest-benchmark's time, never called here
+    # SciPy is 50x slower than mvt, and OpenCV's thread pool would slow the next call: both
+    # left to pytest-benchmark's time, never called here
     assert set(got) == {("g", "mvt-1t"), ("g", "cv2-1t")}
-    assert "scipy" not in order
+    assert "scipy" not in order and "cv2" not in order
     rounds = got[("g", "mvt-1t")][1]
     assert rounds == 20                      # 61 ms over 3 ms per round
     warm, timed = order[:2], order[2:]
