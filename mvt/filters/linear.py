@@ -372,12 +372,9 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
             if shape[0] * shape[1] * cost < 2 * MIN_BAND_NS:
                 # one band, as run_bands would make, without the calls around it: the small
                 # levels cost little more than those (~10 levels of a 512x512 image)
-                if five:   # pyramid5 writes every value, sepconv adds into zeros
-                    level = np.empty(shape)
-                    kernel.pyramid5(plane, g, 0, shape[0], level)
-                else:
-                    level = np.zeros(shape)
-                    sepconv_band(kernel, plane, g, g, 0, 2, 0, level)
+                # pyramid5 writes every value, sepconv adds into zeros
+                level = np.empty(shape) if five else np.zeros(shape)
+                band(plane, level, 0, shape[0])
             else:
                 level = new_image(shape, zero=not five)
                 run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),

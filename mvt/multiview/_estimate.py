@@ -20,15 +20,13 @@ def normaliser(p: np.ndarray) -> np.ndarray:
     return similarity(*conditioning(p))
 
 
-def conditioning(p: np.ndarray, centred: tuple[np.ndarray, np.ndarray] | None = None
-                 ) -> tuple[float, float, float]:
+def conditioning(p: np.ndarray) -> tuple[float, float, float]:
     """``(s, tx, ty)`` of Hartley's conditioning ``p·s + (tx, ty)`` of (N, 2) points.
 
     The sums are NumPy's of ``p.mean(axis=0)`` and of ``mean()`` of the distances, in the same
-    order (one add.reduce each, without the temporaries of the (N, 2) expressions).
-    ``centred``: :func:`centred` of ``p``, when the caller has it."""
+    order (one add.reduce each, without the temporaries of the (N, 2) expressions)."""
     n = p.shape[0]
-    c, dx, dy = centred_xy(p) if centred is None else centred
+    c, dx, dy = centred_xy(p)
     dx = dx * dx
     dx += dy * dy
     np.sqrt(dx, out=dx)
@@ -40,14 +38,20 @@ def conditioning(p: np.ndarray, centred: tuple[np.ndarray, np.ndarray] | None = 
 def centred_xy(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The centroid ``c`` of (N, 2) points, ``p.mean(axis=0)`` (its own reduction, whose order of
     summation depends on the memory layout of p), and the centred columns ``x - cx, y - cy``."""
+    c = point_sums(p, p, 0) / p.shape[0]
+    return c, p[:, 0] - c[0], p[:, 1] - c[1]
+
+
+def point_sums(p: np.ndarray, a: np.ndarray, axis: int) -> np.ndarray:
+    """The sums of x and of y over the (N, 2) points p, in the order that NumPy's
+    ``p.mean(axis=0)`` adds them for p's memory layout; ``a`` holds p's values with the points
+    along ``axis`` (p itself, or the (2, N) rows of a copy of its columns)."""
     if p.flags.c_contiguous and not p.flags.f_contiguous:
         # add.reduce down the rows of C-ordered points runs an inner loop of 2 elements per
         # row (35 us for 1000 points); accumulate sums in the same order, row after row, in
         # a quarter of the time (the same bits: tested up to 2e6 points)
-        c = np.add.accumulate(p, axis=0)[-1] / p.shape[0]
-    else:  # pairwise down each contiguous column (or one point)
-        c = np.add.reduce(p, axis=0) / p.shape[0]
-    return c, p[:, 0] - c[0], p[:, 1] - c[1]
+        return np.add.accumulate(a, axis=axis).take(-1, axis=axis)
+    return np.add.reduce(a, axis=axis)  # pairwise down each contiguous column (or one point)
 
 
 def similarity(s: float, tx: float, ty: float) -> np.ndarray:
@@ -130,11 +134,7 @@ def condition(P: np.ndarray, pa: np.ndarray, pb: np.ndarray
     n = P.shape[1]
     c = np.empty(4)
     for k, p in enumerate((pa, pb)):
-        rows = P[2 * k:2 * k + 2]
-        if p.flags.c_contiguous and not p.flags.f_contiguous:
-            c[2 * k:2 * k + 2] = np.add.accumulate(rows, axis=1)[:, -1]
-        else:
-            c[2 * k:2 * k + 2] = np.add.reduce(rows, axis=1)
+        c[2 * k:2 * k + 2] = point_sums(p, P[2 * k:2 * k + 2], 1)
     c /= n
     D = P - c[:, None]
     d2 = D * D
