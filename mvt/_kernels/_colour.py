@@ -90,8 +90,8 @@ def yuv_rgb(y, u, v, luma, r_v, g_u, g_v, b_u, fy, fx, top, out):
                 out[i, 3 * j + 2] = min(max(b, 0), itop)
 
 
-#pythran export yuv_rgb8(uint8[:, :] order(C), uint8[:, :] order(C), uint8[:, :] order(C), float64[:], float64[:], float64[:], float64[:], float64[:], float64[:], int, int, uint8[:, :] order(C))  # noqa: E501
-def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, par, fy, fx, out):
+#pythran export yuv_rgb8(uint8[:, :] order(C), uint8[:, :] order(C), uint8[:, :] order(C), float64[:], float64[:], float64[:], float64[:], float64[:], int32[:], int32[:], int32[:], uint8[:], int, int, int, uint8[:, :] order(C))  # noqa: E501
+def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, k_cr, k_pair, k_cb, tie, a0, fy, fx, out):
     """:func:`yuv_rgb` for 8-bit codes, in integers: the same results (tested on every
     ``(Y, Cb, Cr)``), without a table look-up per pixel, which gcc does not vectorise.
 
@@ -99,87 +99,73 @@ def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, par, fy, fx, out):
     lowest terms (85/73 limited, 1/1 full) and ``c = 0.5 + top * t`` with ``t`` the chroma
     term (red ``r_cr (Cr - c0) / cs``). As ``p (Y - y0)`` is an integer, that is ``floor((p
     (Y - y0) + m) / q)`` with ``m = floor(q c)``, computed here as ``(A Y + K) >> 20`` with
-    ``A = 2**20 p / q`` and ``K = 2**20 (m + 0.5 - p y0) / q`` rounded: their error, at most
-    129 / 2**20, is below the distance ``0.5 / q`` of ``(p (Y - y0) + m + 0.5) / q`` from
-    the integers. The float arithmetic rounds like this except where ``q c`` lies within 1e-6
-    of an integer (a tie, or nearly: then its rounding errors decide); a chroma sample where a
-    channel is that close has its pixels recomputed from the tables, as :func:`yuv_rgb` does.
-
-    ``par`` holds ``(A, q / 2, q top r_cr / cs, q top g_cb / cs, q top g_cr / cs, q top b_cb /
-    cs, 2**20 / q, 2**20 (0.5 - p y0) / q, c0, top)``: ``q c`` is ``q / 2 + q top r_cr (Cr -
-    c0) / cs`` for red, ``q / 2 - (... g_cb (Cb - c0) + ... g_cr (Cr - c0))`` for green."""
-    a = np.int32(par[0])
-    half, ar, agu, agv, ab = par[1], par[2], par[3], par[4], par[5]
-    kscale, koff, c0, top = par[6], par[7], par[8], par[9]
+    ``A = a0 = 2**20 p / q`` and ``K = 2**20 (m + 0.5 - p y0) / q`` rounded: their error, at
+    most 129 / 2**20, is below the distance ``0.5 / q`` of ``(p (Y - y0) + m + 0.5) / q`` from
+    the integers. The wrapper's tables hold each code's ``K`` (``k_cr[Cr]`` red, ``k_cb[Cb]``
+    blue, ``k_pair[256 Cb + Cr]`` green, which depends on both) and the pairs ``tie[256 Cb +
+    Cr]`` where ``q c`` of some channel lies within 1e-6 of an integer (a tie, or nearly: then
+    the float arithmetic's rounding decides): their pixels are recomputed from the float
+    tables, as :func:`yuv_rgb` does. Per chroma sample that is four look-ups, where computing
+    ``K`` took 3 floors and 20 float operations (1024x1024 4:2:0 1.39 -> 0.98 ms)."""
+    a = np.int32(a0)
     rows = y.shape[0]
     cols = y.shape[1]
     wc = u.shape[1]
     zero = np.int32(0)
     hi = np.int32(255)
-    kr = np.zeros(wc, np.int32)           # K of each chroma sample of the current row
-    kg = np.zeros(wc, np.int32)
-    kb = np.zeros(wc, np.int32)
-    xr = np.zeros(wc * fx, np.int32)      # the same, repeated over the luma columns
+    xr = np.zeros(wc * fx, np.int32)      # K of each luma column of the current chroma row
     xg = np.zeros(wc * fx, np.int32)
     xb = np.zeros(wc * fx, np.int32)
-    near = np.zeros(wc)
-    ties = False
+    ties = 0
     for i in range(rows):
         if i % fy == 0:
             ur = u[i // fy]   # rows as 1-D views: with v[ci, cj] beside u[ci, cj], gcc
             vr = v[i // fy]   # found "control flow in loop" and did not vectorise it
-            for cj in range(wc):
-                du = float(ur[cj]) - c0
-                dv = float(vr[cj]) - c0
-                qr = ar * dv + half
-                qg = half - (agu * du + agv * dv)
-                qb = ab * du + half
-                mr = float(np.int32(qr + 32768.0)) - 32768.0    # floor(): |q c| < 2**15
-                mg = float(np.int32(qg + 32768.0)) - 32768.0
-                mb = float(np.int32(qb + 32768.0)) - 32768.0
-                er = (qr - mr) * (1.0 - (qr - mr))       # < 1e-6 when q c is that close to
-                eg = (qg - mg) * (1.0 - (qg - mg))       # an integer; each is <= 1/4, so the
-                eb = (qb - mb) * (1.0 - (qb - mb))       # product is < 1e-6 / 16 then
-                near[cj] = (er * eg) * eb
-                kr[cj] = np.int32(kscale * mr + koff)
-                kg[cj] = np.int32(kscale * mg + koff)
-                kb[cj] = np.int32(kscale * mb + koff)
-            ties = np.min(near) < 6.25e-8
-            if fx == 1:
-                for j in range(wc):
-                    xr[j] = kr[j]
-                    xg[j] = kg[j]
-                    xb[j] = kb[j]
-            elif fx == 2:   # literal strides: the stores vectorise
-                for j in range(wc):
-                    xr[2 * j] = kr[j]
-                    xr[2 * j + 1] = kr[j]
-                    xg[2 * j] = kg[j]
-                    xg[2 * j + 1] = kg[j]
-                    xb[2 * j] = kb[j]
-                    xb[2 * j + 1] = kb[j]
+            ties = 0
+            if fx == 2:   # literal strides: gcc stores each pair as one 64-bit word
+                for cj in range(wc):
+                    cb = max(int(ur[cj]), 0)
+                    cr = max(int(vr[cj]), 0)
+                    pair = 256 * cb + cr
+                    kr = k_cr[cr]
+                    kg = k_pair[pair]
+                    kb = k_cb[cb]
+                    xr[2 * cj] = kr
+                    xr[2 * cj + 1] = kr
+                    xg[2 * cj] = kg
+                    xg[2 * cj + 1] = kg
+                    xb[2 * cj] = kb
+                    xb[2 * cj + 1] = kb
+                    ties += np.int32(tie[pair])
             else:
-                for j in range(wc * fx):
-                    xr[j] = kr[j // fx]
-                    xg[j] = kg[j // fx]
-                    xb[j] = kb[j // fx]
+                for cj in range(wc):
+                    cb = max(int(ur[cj]), 0)
+                    cr = max(int(vr[cj]), 0)
+                    pair = 256 * cb + cr
+                    kr = k_cr[cr]
+                    kg = k_pair[pair]
+                    kb = k_cb[cb]
+                    for j in range(cj * fx, cj * fx + fx):
+                        xr[j] = kr
+                        xg[j] = kg
+                        xb[j] = kb
+                    ties += np.int32(tie[pair])
         for j in range(cols):
             ay = a * np.int32(y[i, j])
             out[i, 3 * j] = min(max((ay + xr[j]) >> 20, zero), hi)
             out[i, 3 * j + 1] = min(max((ay + xg[j]) >> 20, zero), hi)
             out[i, 3 * j + 2] = min(max((ay + xb[j]) >> 20, zero), hi)
-        if ties:
+        if ties > 0:
             ci = max(i // fy, 0)
-            itop = int(top)
             for cj in range(wc):
-                if near[cj] < 6.25e-8:
-                    cu = u[ci, cj]
-                    cv = v[ci, cj]
+                cu = u[ci, cj]
+                cv = v[ci, cj]
+                if tie[256 * int(cu) + int(cv)] != 0:
                     for j in range(cj * fx, min(cj * fx + fx, cols)):
                         lum = luma[y[i, j]]
-                        r = int((lum + r_v[cv]) * top + 0.5)
-                        g = int(((lum - g_u[cu]) - g_v[cv]) * top + 0.5)
-                        b = int((lum + b_u[cu]) * top + 0.5)
-                        out[i, 3 * j] = min(max(r, 0), itop)
-                        out[i, 3 * j + 1] = min(max(g, 0), itop)
-                        out[i, 3 * j + 2] = min(max(b, 0), itop)
+                        r = int((lum + r_v[cv]) * 255.0 + 0.5)
+                        g = int(((lum - g_u[cu]) - g_v[cv]) * 255.0 + 0.5)
+                        b = int((lum + b_u[cu]) * 255.0 + 0.5)
+                        out[i, 3 * j] = min(max(r, 0), 255)
+                        out[i, 3 * j + 1] = min(max(g, 0), 255)
+                        out[i, 3 * j + 2] = min(max(b, 0), 255)

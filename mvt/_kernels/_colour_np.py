@@ -65,29 +65,25 @@ def yuv_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: 
 
 
 def yuv_rgb8(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: np.ndarray,
-             g_u: np.ndarray, g_v: np.ndarray, b_u: np.ndarray, par: np.ndarray, fy: int,
-             fx: int, out: np.ndarray) -> None:
+             g_u: np.ndarray, g_v: np.ndarray, b_u: np.ndarray, k_cr: np.ndarray,
+             k_pair: np.ndarray, k_cb: np.ndarray, tie: np.ndarray, a0: int, fy: int, fx: int,
+             out: np.ndarray) -> None:
     """:func:`yuv_rgb` for 8-bit codes in the kernel's integer arithmetic (its docstring says
-    why the results are the same): per chroma sample ``K = 2**20 (floor(q c) + 0.5 - p y0) /
-    q``, per pixel ``(A Y + K) >> 20`` clipped to 0..255; the samples whose ``q c`` is within
-    1e-6 of an integer recomputed from the tables."""
-    a = np.int32(par[0])
-    half, ar, agu, agv, ab, kscale, koff, c0, top = (float(x) for x in par[1:])
+    why the results are the same): per chroma sample ``K`` from the tables (``k_cr[Cr]``,
+    ``k_pair[256 Cb + Cr]``, ``k_cb[Cb]``), per pixel ``(A Y + K) >> 20`` clipped to 0..255;
+    the samples flagged in ``tie`` recomputed from the float tables."""
+    a = np.int32(a0)
+    top = 255.0
     rows, cols = y.shape
-    du = u.astype(np.float64) - c0
-    dv = v.astype(np.float64) - c0
-    near = np.ones(u.shape)
-    ks = []
-    for qc in (ar * dv + half, half - (agu * du + agv * dv), ab * du + half):
-        m = (qc + 32768.0).astype(np.int64).astype(np.float64) - 32768.0
-        near *= (qc - m) * (1.0 - (qc - m))
-        k = (kscale * m + koff).astype(np.int32)
-        ks.append(np.repeat(np.repeat(k, fy, axis=0), fx, axis=1)[:rows, :cols])
+    pair = 256 * u.astype(np.intp) + v
+    ks = [np.repeat(np.repeat(k, fy, axis=0), fx, axis=1)[:rows, :cols]
+          for k in (k_cr[v], k_pair[pair], k_cb[u])]
+    near = tie[pair]
     ay = a * y.astype(np.int32)
     rgb = out.reshape(rows, cols, 3)
     for c, k in enumerate(ks):
         rgb[..., c] = np.clip((ay + k) >> 20, 0, 255)
-    ti, tj = np.nonzero(near < 6.25e-8)
+    ti, tj = np.nonzero(near)
     if ti.size:   # near ties: the table arithmetic of yuv_rgb on the pixels they cover
         mask = np.zeros(u.shape, bool)
         mask[ti, tj] = True

@@ -26,6 +26,7 @@ ITU-R BT.601-7, *Studio encoding parameters of digital television* (the colour e
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 from collections.abc import Iterable, Iterator
@@ -500,6 +501,48 @@ def _codes(p: np.ndarray, top: int) -> bool:
 _YUV_NS = 6.0
 
 
+@functools.lru_cache(maxsize=8)
+def _yuv_tables(levels: tuple[float, float, float, float, int]) -> tuple[tuple[np.ndarray, ...],
+                                                                      tuple[Any, ...]]:
+    """The tables of the ``_colour`` kernels for one set of levels, made once (1 ms for 8-bit
+    codes; 60 us a call before they were kept), read-only.
+
+    The float terms of every code (luma, red, green Cb and Cr, blue), and for 8-bit codes
+    ``(A, k_cr, k_pair, k_cb, tie)``: the ``K`` of ``_colour.yuv_rgb8`` (its docstring says why
+    ``(A Y + K) >> 20`` is the float conversion) for each chroma code, red's from Cr, blue's
+    from Cb, green's from the pair (index ``256 Cb + Cr``), and the pairs where some channel's
+    ``q c`` lies within 1e-6 of an integer, whose pixels the kernel takes from the float
+    terms. ``q c`` is ``q / 2 + q top r_cr (Cr - c0) / cs`` for red, ``q / 2 - (... g_cb (Cb -
+    c0) + ... g_cr (Cr - c0))`` for green; ``K = 2**20 (floor(q c) + 0.5 - p y0) / q``."""
+    y0, ys, c0, cs, top = levels
+    luma = (np.arange(top + 1, dtype=np.float64) - y0) / ys
+    chroma = (np.arange(top + 1, dtype=np.float64) - c0) / cs
+    tables = (luma, _R_CR * chroma, _G_CB * chroma, _G_CR * chroma, _B_CB * chroma)
+    eight: tuple[Any, ...] = ()
+    if top == 255:
+        gain = Fraction(int(top), int(ys))            # the luma gain in lowest terms
+        p, q = gain.numerator, gain.denominator
+        scale = float(1 << 20)
+        ar, agu, agv, ab = (q * top * g / cs for g in (_R_CR, _G_CB, _G_CR, _B_CB))
+        half, kscale, koff = q / 2, scale / q, scale * (0.5 - p * y0) / q
+        d = np.arange(256, dtype=np.float64) - c0
+        du, dv = d[:, None], d[None, :]
+
+        def k_of(qc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            m = (qc + 32768.0).astype(np.int32).astype(np.float64) - 32768.0  # floor
+            return (kscale * m + koff).astype(np.int32), (qc - m) * (1.0 - (qc - m))
+
+        k_cr, e_cr = k_of(ar * d + half)
+        k_pair, e_pair = k_of(half - (agu * du + agv * dv))
+        k_cb, e_cb = k_of(ab * d + half)
+        # each (x - m) (1 - (x - m)) is <= 1/4: one under 1e-6 makes the product < 1e-6 / 16
+        tie = ((e_cr[None, :] * e_pair) * e_cb[:, None] < 6.25e-8).astype(np.uint8)
+        eight = (round(scale * p / q), k_cr, k_pair.reshape(-1), k_cb, tie.reshape(-1))
+    for t in tables + eight[1:]:
+        t.flags.writeable = False
+    return tables, eight
+
+
 def _to_rgb_kernel(y: np.ndarray, u: np.ndarray, v: np.ndarray,
                    levels: tuple[float, float, float, float, int], bits: int, fy: int,
                    fx: int, backend: str | None = None) -> np.ndarray:
@@ -510,27 +553,20 @@ def _to_rgb_kernel(y: np.ndarray, u: np.ndarray, v: np.ndarray,
     code triple) and vectorises."""
     from .._kernels import load, run_bands
 
-    y0, ys, c0, cs, top = levels
-    luma = (np.arange(top + 1, dtype=np.float64) - y0) / ys
-    chroma = (np.arange(top + 1, dtype=np.float64) - c0) / cs
-    tables = [luma, _R_CR * chroma, _G_CB * chroma, _G_CR * chroma, _B_CB * chroma]
+    tables, eight = _yuv_tables(levels)
+    top = levels[4]
     code = np.uint8 if bits == 8 else np.uint16   # every code is <= top (checked by _codes)
     y, u, v = (np.ascontiguousarray(p, dtype=code) for p in (y, u, v))
     rows, cols = y.shape
     out = np.empty((rows, cols, 3), np.uint8 if bits == 8 else np.uint16)
     flat = out.reshape(rows, 3 * cols)
     kernels = load("_colour", backend)
-    gain = Fraction(int(top), int(ys))            # the luma gain in lowest terms
-    p, q = gain.numerator, gain.denominator
-    scale = float(1 << 20)
-    gains = [q * top * g / cs for g in (_R_CR, _G_CB, _G_CR, _B_CB)]
-    par = np.array([round(scale * p / q), q / 2, *gains, scale / q, scale * (0.5 - p * y0) / q,
-                    c0, top])
 
     def body(k0: int, k1: int) -> None:  # chroma rows k0:k1, luma rows k0*fy:k1*fy
         r0, r1 = k0 * fy, min(k1 * fy, rows)
         if bits == 8:
-            kernels.yuv_rgb8(y[r0:r1], u[k0:k1], v[k0:k1], *tables, par, fy, fx, flat[r0:r1])
+            kernels.yuv_rgb8(y[r0:r1], u[k0:k1], v[k0:k1], *tables, *eight[1:], eight[0],
+                             fy, fx, flat[r0:r1])
         else:
             kernels.yuv_rgb(y[r0:r1], u[k0:k1], v[k0:k1], *tables, fy, fx, float(top),
                             flat[r0:r1])
