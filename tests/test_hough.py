@@ -251,6 +251,25 @@ def test_houghshow_and_overlay(squares):
     np.testing.assert_allclose(v.get_xdata(), 100, atol=1e-9)
 
 
+@pytest.mark.parametrize("dinc", [1.0, 0.7])
+def test_vote_angle_groups_and_point_blocks(backend, dinc):
+    # The kernel votes four angles per pass over blocks of 2048 points (and skips the division
+    # for dinc == 1.0): every Nth remainder, more than one block, and the cells' sums in point
+    # order, so the accumulator is the NumPy backend's (bincount in point order) bit for bit.
+    rng = np.random.default_rng(27)
+    n = 4500
+    x, y = rng.uniform(-5, 60, n), rng.uniform(-5, 45, n)
+    w = rng.uniform(0, 1, n)
+    for nth in (1, 2, 3, 4, 5, 6, 7, 9):
+        th = np.arange(nth) * math.pi / nth
+        args = (x, y, w, np.cos(th), np.sin(th), -10.0, dinc, 90)
+        got = load("_hough", backend).hough_vote(*args)
+        ref = load("_hough", "numpy").hough_vote(*args)
+        assert got.shape == (90, nth)
+        assert np.array_equal(got.view(np.int64), ref.view(np.int64)), nth
+        assert 0 < got.sum() < n * nth   # some votes dropped, most kept
+
+
 def test_vote_rounding_at_halves(backend):
     # Offsets at, and one ulp either side of, every half from -3.5 to 40.5, plus the double just
     # below 0.5, where ti + 0.5 rounds up to 1.0: each must land in MATLAB's round(d) row.
