@@ -46,9 +46,11 @@ kernels = [
 # direct sums (w2=7, search=7) 19.8 -> 13.4 us; compile: +7.5 s of CPU. _harris, now that its
 # smoothing is scalar loops (_vsmooth, _hsmooth): iharris 512 4.49 -> 3.49 ms, 2048 93.6 ->
 # 73.0 ms (-22 %), bit-identical; compile: about +20 s of CPU.
+# issue 27 (yuv): _hough's votes, four angles per pass, 512x512 edges, 180 angles: Nd 512
+# 11.1 -> 9.5 ms (-15 %), Nd 64 12.2 -> 9.5 ms (-22 %), bit-identical; compile: +3.5 s of CPU.
 simd_gain = {
   'avx2': ['_canny', '_morph', '_rank', '_rect', '_mono', '_colour', '_sepconv', '_match',
-           '_harris'],
+           '_harris', '_hough'],
   'avx512': ['_rank'],
 }
 simd_flags = {
