@@ -163,21 +163,28 @@ def alternate(estimates: Mapping[tuple[str, str], float], budget_s: float = 1.5,
     return out
 
 
-def bench(benchmark, group: str, lib: str, func, *args, **kwargs):
-    """Benchmark ``func(*args, **kwargs)`` as implementation ``lib`` of comparison ``group``.
-
-    The first array argument is the image whose memory copy is the floor (results.py)."""
-    _describe(benchmark, group, lib, args, kwargs)
+def _run(benchmark, group: str, lib: str, func, args, kwargs, image, timed):
+    """Record the call for :func:`alternate`, then time it with ``timed()`` on the threads that
+    ``lib`` names, restoring them afterwards."""
+    _describe(benchmark, group, lib, args, kwargs, image)
     single = _one_thread(lib)
-    _CALLS[(group, lib)] = _Call(func, args, kwargs, single)
+    _CALLS[(group, lib)] = _Call(func, tuple(args), kwargs, single)
     restore = single() if single is not None else None
     try:
-        result = benchmark(func, *args, **kwargs)
+        result = timed()
     finally:
         if restore is not None:
             restore()
     _note_result(benchmark, lib, result)
     return result
+
+
+def bench(benchmark, group: str, lib: str, func, *args, **kwargs):
+    """Benchmark ``func(*args, **kwargs)`` as implementation ``lib`` of comparison ``group``.
+
+    The first array argument is the image whose memory copy is the floor (results.py)."""
+    return _run(benchmark, group, lib, func, args, kwargs, None,
+                lambda: benchmark(func, *args, **kwargs))
 
 
 def bench_rounds(benchmark, group: str, lib: str, func, args, rounds: int,
@@ -185,18 +192,9 @@ def bench_rounds(benchmark, group: str, lib: str, func, args, rounds: int,
     """:func:`bench` with a fixed number of rounds (``benchmark.pedantic``): few for calls of
     seconds, many with warm-up for calls of microseconds. ``image``: the floor's image, when it
     is not the first array argument."""
-    _describe(benchmark, group, lib, args, {}, image)
-    single = _one_thread(lib)
-    _CALLS[(group, lib)] = _Call(func, tuple(args), {}, single)
-    restore = single() if single is not None else None
-    try:
-        result = benchmark.pedantic(func, args=args, rounds=rounds, iterations=1,
-                                    warmup_rounds=warmup_rounds)
-    finally:
-        if restore is not None:
-            restore()
-    _note_result(benchmark, lib, result)
-    return result
+    return _run(benchmark, group, lib, func, args, {}, image,
+                lambda: benchmark.pedantic(func, args=args, rounds=rounds, iterations=1,
+                                           warmup_rounds=warmup_rounds))
 
 
 def to_float64(f):
