@@ -13,12 +13,10 @@ import html.parser
 import io
 import json
 import os
-import shutil
 import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 import urllib.parse
 import urllib.request
@@ -29,6 +27,7 @@ import pytest
 
 import mvt
 import mvt.data
+from tests import _chromium
 
 pytest.importorskip("sphinx")
 pytest.importorskip("myst_nb")
@@ -39,9 +38,6 @@ pytestmark = pytest.mark.slow
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
-# Debian's Chromium here and in .ci/run; MVT_CHROMIUM names another (the GitHub workflow's Chrome)
-CHROMIUM = Path(os.environ.get("MVT_CHROMIUM", "/usr/bin/chromium"))
-CI = os.environ.get("CI", "").lower() == "true"
 RUNTIME = {"BACKEND", "SIMD", "get_num_threads", "set_num_threads"}
 
 
@@ -163,27 +159,7 @@ def test_every_internal_link_and_anchor_resolves(site):
 # ----------------------------------------------------------------------------------------------
 # in the browser
 
-ARGS = [
-    "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--disable-dev-shm-usage", "--allow-file-access-from-files",
-    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
-]
-
-
-def _need_browser():
-    missing = []
-    if not CHROMIUM.exists():
-        missing.append(f"{CHROMIUM} (apt-get install chromium)")
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        missing.append("playwright")
-    if missing:
-        msg = "the docs browser tests need " + " and ".join(missing)
-        if CI:
-            pytest.fail(msg + " (CI=true: they must run)")
-        pytest.skip(msg)
+ARGS = [*_chromium.ARGS, "--allow-file-access-from-files", _chromium.offline("127.0.0.1")]
 
 
 @pytest.fixture(scope="session")
@@ -217,19 +193,10 @@ def server(site):
 # first, tests/conftest.py)
 @pytest.fixture(scope="module")
 def browser():
-    _need_browser()
-    from playwright.sync_api import sync_playwright
-
-    profile = tempfile.mkdtemp(prefix="mvt-docs-chromium-")
-    with sync_playwright() as pw:
-        context = pw.chromium.launch_persistent_context(
-            profile, executable_path=str(CHROMIUM), headless=True, args=ARGS,
-            viewport={"width": 1400, "height": 1000}, device_scale_factor=1)
-        try:
-            yield context
-        finally:
-            context.close()
-            shutil.rmtree(profile, ignore_errors=True)
+    with _chromium.persistent_context("the docs browser tests", "mvt-docs-chromium-", ARGS,
+                                      viewport={"width": 1400, "height": 1000},
+                                      device_scale_factor=1) as context:
+        yield context
 
 
 @pytest.fixture(params=["file", "http"])

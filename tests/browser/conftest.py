@@ -1,8 +1,8 @@
 """Fixtures for the browser tests: Debian's headless Chromium through Playwright, and a private
 JupyterLab on 127.0.0.1.
 
-- Without ``/usr/bin/chromium`` (or Playwright) the tests skip with a message, unless ``CI=true``,
-  where they fail: CI installs Chromium (``.ci/run``).
+- Chromium and Playwright come through ``tests/_chromium.py``: without them the tests skip with a
+  message, unless ``CI=true``, where they fail (CI installs Chromium, ``.ci/run``).
 - Nothing leaves the machine: host names other than 127.0.0.1/localhost do not resolve in the
   browser, and every request to another origin is aborted.
 - The same server serves Notebook 7 (``/notebooks/...``) and Voila (``/voila/render/...``) when
@@ -29,16 +29,11 @@ from pathlib import Path
 
 import pytest
 
-CHROMIUM = Path("/usr/bin/chromium")
-CI = os.environ.get("CI", "").lower() == "true"
+from tests import _chromium
 
-ARGS = [
-    "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--disable-dev-shm-usage", "--use-fake-device-for-media-stream",
-    "--use-fake-ui-for-media-stream",
-    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1, EXCLUDE localhost",
-]
+WHO = "browser tests"
+ARGS = [*_chromium.ARGS, "--use-fake-device-for-media-stream", "--use-fake-ui-for-media-stream",
+        _chromium.offline("127.0.0.1", "localhost")]
 LOCAL = ("http://127.0.0.1", "https://127.0.0.1", "http://localhost", "https://localhost",
          "data:", "blob:", "ws://127.0.0.1", "ws://localhost")
 
@@ -50,39 +45,14 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.browser)
 
 
-def _need_browser():
-    missing = []
-    if not CHROMIUM.exists():
-        missing.append(f"{CHROMIUM} (apt-get install chromium)")
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        missing.append("playwright (pip install playwright)")
-    if missing:
-        msg = "browser tests need " + " and ".join(missing)
-        if CI:
-            pytest.fail(msg + " (CI=true: they must run)")
-        pytest.skip(msg)
-
-
 @pytest.fixture(scope="session")
 def browser_context():
     """A persistent Chromium context in a temporary profile, offline except for 127.0.0.1."""
-    _need_browser()
-    from playwright.sync_api import sync_playwright
-
-    profile = tempfile.mkdtemp(prefix="mvt-chromium-")
-    with sync_playwright() as pw:
-        context = pw.chromium.launch_persistent_context(
-            profile, executable_path=str(CHROMIUM), headless=True, args=ARGS,
-            viewport={"width": 1280, "height": 1000})
+    with _chromium.persistent_context(WHO, "mvt-chromium-", ARGS,
+                                      viewport={"width": 1280, "height": 1000}) as context:
         context.route("**/*", lambda route: route.continue_()
                       if route.request.url.startswith(LOCAL) else route.abort())
-        try:
-            yield context
-        finally:
-            context.close()
-            shutil.rmtree(profile, ignore_errors=True)
+        yield context
 
 
 @pytest.fixture
@@ -123,7 +93,7 @@ class Lab:
 @pytest.fixture(scope="session")
 def lab():
     """JupyterLab on 127.0.0.1 (random port and token), stopped by PID at the end."""
-    _need_browser()
+    _chromium.need_browser(WHO)
     root = Path(tempfile.mkdtemp(prefix="mvt-lab-"))
     port, token = _free_port(), secrets.token_hex(16)
     env = dict(os.environ, JUPYTER_CONFIG_DIR=str(root / ".config"),
