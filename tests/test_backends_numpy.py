@@ -420,7 +420,7 @@ def test_inner_bands_do_not_change_the_result(name, monkeypatch):
             results.append((out, None))
         else:
             s = np.array([0.1, 0.2, 0.4, 0.2, 0.1])
-            results.append((out, module.edges(im, s, d, 0, im.shape[0], out)))
+            results.append((out, module.edges(im, np.zeros((0, 0)), s, d, 0, im.shape[0], out)))
     for out, best in results[1:]:
         np.testing.assert_array_equal(out, results[0][0])
         assert best == results[0][1]
@@ -429,7 +429,8 @@ def test_inner_bands_do_not_change_the_result(name, monkeypatch):
         if name == "_sepconv":
             sepconv_band(load(name, "pythran"), im, g, g[:5], 1, 1, 0, out)
         else:
-            load(name, "pythran").edges(im, np.array([0.1, 0.2, 0.4, 0.2, 0.1]), d, 0, 45, out)
+            load(name, "pythran").edges(im, np.zeros((0, 0)), np.array([0.1, 0.2, 0.4, 0.2, 0.1]),
+                                        d, 0, 45, out)
         np.testing.assert_array_equal(out, results[0][0])
 
 

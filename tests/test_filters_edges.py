@@ -146,7 +146,8 @@ def _edges(backend, im, sigma, nbands=1):
     smooth, diff = canny._factors(sigma)
     kern = load("_canny", backend)
     edges = np.linspace(0, im.shape[0], nbands + 1).astype(int)
-    best = max(kern.edges(np.ascontiguousarray(im), smooth, diff, int(y0), int(y1), out)
+    im8, imf = canny._edge_images(im)
+    best = max(kern.edges(im8, imf, smooth, diff, int(y0), int(y1), out)
                for y0, y1 in zip(edges[:-1], edges[1:], strict=True))
     return out, best
 

@@ -4,7 +4,8 @@ then hysteresis in place (``hysteresis``). The NumPy reference functions of
 mvt/filters/canny.py give the same numbers, bit for bit.
 
 ``edges`` keeps three rows of the gradients and of their magnitude: no image-sized
-intermediate. The wrapper passes a C-contiguous image with H, W >= 1, the two 1-D factors
+intermediate. The wrapper passes a C-contiguous image with H, W >= 1 (as ``im8`` if it is
+uint8, else as ``imf`` in float64, the other an empty ``(0, 0)`` array), the two 1-D factors
 ``ks`` (smoothing) and ``kd`` (difference) of one odd length, the band of rows ``0 <= y0 <= y1
 <= H`` to compute, and ``out``, float64 zeros of the image's shape allocated by NumPy (huge
 pages).
@@ -13,18 +14,23 @@ Compile time: pythran types a variable by every expression assigned to it anywhe
 function, and g++ instantiates those chains of types; a name used in both the gradients and the
 suppression (``t``, ``c0``, ``yc`` had been) ties the two chains together. With distinct names
 the AVX2 build took 64 s of CPU instead of 95 (g++ spends ~87 % of it in template
-instantiation, not in optimisation), with the same code.
+instantiation, not in optimisation), with the same code. One exported form for both dtypes,
+with only the column pass written once per dtype, halves it again (both builds 57.5 + 50.6 s
+-> 32.2 + 21.6 s, `ninja -j1`, the baseline one with `pythran -E`): an export per dtype
+instantiates all of ``edges`` twice.
 """
 
 import numpy as np
 
 
-#pythran export edges(uint8[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))
-#pythran export edges(float64[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
-def edges(im, ks, kd, y0, y1, out):
+#pythran export edges(uint8[:,:] order(C), float64[:,:] order(C), float64[:], float64[:], int, int, float64[:,:] order(C))  # noqa: E501
+def edges(im8, imf, ks, kd, y0, y1, out):
     """out[y0:y1] = the gradient magnitude where it is a maximum along the gradient direction,
     0 elsewhere; returns the largest value of ``out[y0:y1]``. The other rows of ``out`` are not
     written (bands of rows are run on several threads).
+
+    The image is ``im8`` (uint8) if it has rows, else ``imf`` (float64): the other one is an
+    empty ``(0, 0)`` array. ``out`` has the image's shape.
 
     The gradients are ``gx = kd along the rows of ks down the columns`` and
     ``gy = ks along the rows of kd down the columns``, true convolutions with the image border
@@ -35,7 +41,8 @@ def edges(im, ks, kd, y0, y1, out):
     ``mag > 0``, ``mag >= the neighbour up the gradient`` and ``mag > the one down it``, so a
     two-pixel plateau gives one edge pixel, not two. The outermost rows and columns stay 0.
     """
-    h, w = im.shape
+    h, w = out.shape
+    is8 = im8.shape[0] > 0
     n = ks.shape[0]
     r = max(n // 2, 0)
     cs = np.zeros(w + 2 * r)          # ks down the columns, border-replicated along the row
@@ -46,40 +53,68 @@ def edges(im, ks, kd, y0, y1, out):
     # the largest kept value of each column (a max-reduction into one scalar would keep the
     # loop from vectorising)
     best = np.zeros(w)
+    c0 = ks[r]
     # gradient row y is made at step y, and row yc = y - 1 suppressed: the band needs the
     # gradients of rows y0 - 1 to y1 (each band makes the two beyond it again)
     for y in range(max(y0 - 1, 0), min(y1 + 1, h + 1)):
         if y < h:
             j = y % 3
-            # The factors are symmetric (ks) and antisymmetric (kd) about their centre r: each
-            # pair of rows y + r - t, y - r + t is added (subtracted) once and weighted once.
-            # Two pairs per pass over the row, so that the partial sums are loaded and stored
-            # half as often. Order of the sums: the centre term, then t = 0, 1, ..., r - 1.
-            c0 = ks[r]
-            for x in range(w):
-                cs[x + r] = c0 * float(im[y, x])
-                cd[x + r] = 0.0
-            for t in range(0, r, 2):
-                ra = min(max(y + r - t, 0), h - 1)
-                rb = max(y - r + t, 0)
-                if t + 2 <= r:
-                    rc = min(max(y + r - t - 1, 0), h - 1)
-                    rd = max(y - r + t + 1, 0)
-                    a0, a1, b0, b1 = ks[t], ks[t + 1], kd[t], kd[t + 1]
-                    for x in range(w):
-                        pa = float(im[ra, x])
-                        pb = float(im[rb, x])
-                        pc = float(im[rc, x])
-                        pd = float(im[rd, x])
-                        cs[x + r] = (cs[x + r] + a0 * (pa + pb)) + a1 * (pc + pd)
-                        cd[x + r] = (cd[x + r] + b0 * (pa - pb)) + b1 * (pc - pd)
-                else:
-                    a0, b0 = ks[t], kd[t]
-                    for x in range(w):
-                        pa = float(im[ra, x])
-                        pb = float(im[rb, x])
-                        cs[x + r] += a0 * (pa + pb)
-                        cd[x + r] += b0 * (pa - pb)
+            # Down the columns, written once per dtype (one instantiation of the rest: half
+            # the compile time of a generic image argument). The factors are symmetric (ks)
+            # and antisymmetric (kd) about their centre r: each pair of rows y + r - t,
+            # y - r + t is added (subtracted) once and weighted once. Two pairs per pass over
+            # the row, so that the partial sums are loaded and stored half as often. Order of
+            # the sums: the centre term, then t = 0, 1, ..., r - 1.
+            if is8:
+                for x in range(w):
+                    cs[x + r] = c0 * float(im8[y, x])
+                    cd[x + r] = 0.0
+                for t8 in range(0, r, 2):
+                    ra8 = min(max(y + r - t8, 0), h - 1)
+                    rb8 = max(y - r + t8, 0)
+                    if t8 + 2 <= r:
+                        rc8 = min(max(y + r - t8 - 1, 0), h - 1)
+                        rd8 = max(y - r + t8 + 1, 0)
+                        e0, e1, f0, f1 = ks[t8], ks[t8 + 1], kd[t8], kd[t8 + 1]
+                        for x in range(w):
+                            pa8 = float(im8[ra8, x])
+                            pb8 = float(im8[rb8, x])
+                            pc8 = float(im8[rc8, x])
+                            pd8 = float(im8[rd8, x])
+                            cs[x + r] = (cs[x + r] + e0 * (pa8 + pb8)) + e1 * (pc8 + pd8)
+                            cd[x + r] = (cd[x + r] + f0 * (pa8 - pb8)) + f1 * (pc8 - pd8)
+                    else:
+                        e0, f0 = ks[t8], kd[t8]
+                        for x in range(w):
+                            pa8 = float(im8[ra8, x])
+                            pb8 = float(im8[rb8, x])
+                            cs[x + r] += e0 * (pa8 + pb8)
+                            cd[x + r] += f0 * (pa8 - pb8)
+            else:
+                for x in range(w):
+                    cs[x + r] = c0 * imf[y, x]
+                    cd[x + r] = 0.0
+                for tf in range(0, r, 2):
+                    raf = min(max(y + r - tf, 0), h - 1)
+                    rbf = max(y - r + tf, 0)
+                    if tf + 2 <= r:
+                        rcf = min(max(y + r - tf - 1, 0), h - 1)
+                        rdf = max(y - r + tf + 1, 0)
+                        g0, g1, k0, k1 = ks[tf], ks[tf + 1], kd[tf], kd[tf + 1]
+                        for x in range(w):
+                            paf = imf[raf, x]
+                            pbf = imf[rbf, x]
+                            pcf = imf[rcf, x]
+                            pdf = imf[rdf, x]
+                            cs[x + r] = (cs[x + r] + g0 * (paf + pbf)) + g1 * (pcf + pdf)
+                            cd[x + r] = (cd[x + r] + k0 * (paf - pbf)) + k1 * (pcf - pdf)
+                    else:
+                        g0, k0 = ks[tf], kd[tf]
+                        for x in range(w):
+                            paf = imf[raf, x]
+                            pbf = imf[rbf, x]
+                            cs[x + r] += g0 * (paf + pbf)
+                            cd[x + r] += k0 * (paf - pbf)
             for x in range(r):   # replicate the border
                 cs[x] = cs[r]
                 cd[x] = cd[r]

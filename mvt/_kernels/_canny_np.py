@@ -46,11 +46,13 @@ def _gradients(im: np.ndarray, ks: np.ndarray, kd: np.ndarray, ya: int,
 _BAND_BYTES = 1 << 17
 
 
-def edges(im: np.ndarray, ks: np.ndarray, kd: np.ndarray, y0: int, y1: int,
+def edges(im8: np.ndarray, imf: np.ndarray, ks: np.ndarray, kd: np.ndarray, y0: int, y1: int,
           out: np.ndarray) -> float:
     """out[y0:y1] = the gradient magnitude where it is a maximum along the gradient
     direction, 0 elsewhere (the outermost rows and columns stay 0); returns the largest value
-    of ``out[y0:y1]``, as ``_canny.edges``."""
+    of ``out[y0:y1]``, as ``_canny.edges``. The image is ``im8`` if it has rows, else ``imf``
+    (the other is an empty ``(0, 0)`` array, as the kernel takes them)."""
+    im = im8 if im8.shape[0] > 0 else imf
     rows = max(8, _BAND_BYTES // (8 * im.shape[1]))
     best = 0.0
     for b0 in range(y0, y1, rows):

@@ -9,7 +9,6 @@ import numpy as np
 
 from .._kernels import load
 from ..filters import canny as _canny
-from ..filters._conv import kernel_input
 from ._core import as_dask_image, block_array, blockwise_apply, da, overlap_apply
 from .label import _label_block, _plan
 
@@ -19,10 +18,10 @@ __all__ = ["icanny"]
 def _edges(block: np.ndarray, sigma: float) -> np.ndarray:
     """The in-memory kernel's suppressed gradient magnitude (not normalised) of one block."""
     kernel = load("_canny")
-    im = np.ascontiguousarray(kernel_input(block))
+    im8, imf = _canny._edge_images(block)
     smooth, diff = _canny._factors(sigma)
-    e = np.zeros(im.shape)
-    kernel.edges(im, smooth, diff, 0, im.shape[0], e)
+    e = np.zeros(block.shape)
+    kernel.edges(im8, imf, smooth, diff, 0, block.shape[0], e)
     return e
 
 

@@ -52,6 +52,17 @@ def _factors(sigma: float) -> tuple[np.ndarray, np.ndarray]:
     return 0.5 * (smooth + smooth[::-1]), 0.5 * (diff - diff[::-1])
 
 
+def _edge_images(im: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The images ``(im8, imf)`` that the kernel ``_canny.edges`` takes: ``im`` as
+    :func:`kernel_input` makes it, C-contiguous, as the uint8 one or the float64 one, and an
+    empty ``(0, 0)`` array as the other (one compiled form for both dtypes: half the compile
+    time of two)."""
+    im = np.ascontiguousarray(kernel_input(im))
+    if im.dtype == np.uint8:
+        return im, np.zeros((0, 0))
+    return np.zeros((0, 0), np.uint8), im
+
+
 def _gradients(im: np.ndarray, sigma: float) -> tuple[np.ndarray, np.ndarray]:
     """Gradients ``(gx, gy)`` of a 2-D image smoothed with a Gaussian of ``sigma``, float64.
 
@@ -228,13 +239,13 @@ def icanny(im: Any, sigma: float = 1, th1: float = 0.5, th0: float = 0.1) -> np.
     from .._kernels import load, run_bands
 
     kernel = load("_canny")
-    im = np.ascontiguousarray(kernel_input(im))
+    im8, imf = _edge_images(im)
     smooth, diff = _factors(sigma)
     e = new_image(im.shape, zero=True)
     maxima = []   # of each band of rows, computed on several threads
 
     def band(y0: int, y1: int) -> None:
-        maxima.append(kernel.edges(im, smooth, diff, y0, y1, e))
+        maxima.append(kernel.edges(im8, imf, smooth, diff, y0, y1, e))
 
     run_bands(band, *im.shape, _EDGES_NS + _EDGES_NS_PER_TAP * smooth.size)
     emax = max(maxima)
