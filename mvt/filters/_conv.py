@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
+from .._kernels import load, run_bands
 from .._util import new_image
 
 __all__ = ["conv2", "conv2_separable", "separable"]
@@ -66,8 +67,6 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
     or ``(H, W, P)`` of any real dtype (read as :func:`kernel_input` says); the result is
     float64. Callers validate.
     """
-    from .._kernels import load, run_bands
-
     kernel = load("_sepconv", backend)
     kcol = np.ascontiguousarray(kcol, dtype=np.float64).ravel()
     krow = np.ascontiguousarray(krow, dtype=np.float64).ravel()

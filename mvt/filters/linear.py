@@ -22,6 +22,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from .. import _kernels
+from .._kernels import load, run_bands
 from .._util import as_array, check_image, check_int, check_real, describe, new_image
 from ._conv import conv2, kernel_input, separable, sepconv_band, sepconv_cost
 
@@ -346,14 +348,14 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     if N is None:
         N = math.ceil(math.log2(max(im.shape[0], im.shape[1])))
     N = check_int(N, "ipyramid", "N", min=0)
-    from .._kernels import _MIN_BAND_NS as MIN_BAND_NS
-    from .._kernels import load, run_bands
-
     kernel = load("_sepconv")
     g = _gauss1d(sigma, "ipyramid")
     source = kernel_input(im)   # uint8 and float64 as they are, others as exact float64
-
     five = g.size == 5
+    cost = sepconv_cost(g.size, g.size, 2)
+    # a level cheaper than this is one band, as run_bands would make, called here without the
+    # closures around it (~10 levels of a 512x512 image)
+    small = 2 * _kernels._MIN_BAND_NS
 
     def band(p: np.ndarray, q: np.ndarray, y0: int, y1: int) -> None:
         # output rows y0:y1 of level q from plane p; five taps (sigma = 1) go to pyramid5
@@ -363,22 +365,20 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
         else:
             sepconv_band(kernel, p, g, g, 0, 2, y0, q[y0:y1])
 
-    cost = sepconv_cost(g.size, g.size, 2)
-
     def levels(plane: np.ndarray) -> list[np.ndarray]:
         out = []
         for _ in range(N):
             shape = ((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2)
-            if shape[0] * shape[1] * cost < 2 * MIN_BAND_NS:
-                # one band, as run_bands would make, without the calls around it: the small
-                # levels cost little more than those (~10 levels of a 512x512 image)
-                # pyramid5 writes every value, sepconv adds into zeros
-                level = np.empty(shape) if five else np.zeros(shape)
-                band(plane, level, 0, shape[0])
-            else:
+            if shape[0] * shape[1] * cost >= small:
                 level = new_image(shape, zero=not five)
                 run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),
                           *level.shape, cost)
+            elif five:   # pyramid5 writes every value, sepconv adds into zeros
+                level = np.empty(shape)
+                kernel.pyramid5(plane, g, 0, shape[0], level)
+            else:
+                level = np.zeros(shape)
+                sepconv_band(kernel, plane, g, g, 0, 2, 0, level)
             out.append(level)
             plane = level
         return out
