@@ -353,8 +353,8 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
     source = kernel_input(im)   # uint8 and float64 as they are, others as exact float64
     five = g.size == 5
     cost = sepconv_cost(g.size, g.size, 2)
-    # a level cheaper than this is one band, as run_bands would make, called here without the
-    # closures around it (~10 levels of a 512x512 image)
+    # a level cheaper than this is one band, as run_bands would make, without the calls around
+    # it (~10 levels of a 512x512 image)
     small = 2 * _kernels._MIN_BAND_NS
 
     def band(p: np.ndarray, q: np.ndarray, y0: int, y1: int) -> None:
@@ -369,16 +369,14 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
         out = []
         for _ in range(N):
             shape = ((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2)
-            if shape[0] * shape[1] * cost >= small:
+            if shape[0] * shape[1] * cost < small:
+                # pyramid5 writes every value, sepconv adds into zeros
+                level = np.empty(shape) if five else np.zeros(shape)
+                band(plane, level, 0, shape[0])
+            else:
                 level = new_image(shape, zero=not five)
                 run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),
                           *level.shape, cost)
-            elif five:   # pyramid5 writes every value, sepconv adds into zeros
-                level = np.empty(shape)
-                kernel.pyramid5(plane, g, 0, shape[0], level)
-            else:
-                level = np.zeros(shape)
-                sepconv_band(kernel, plane, g, g, 0, 2, 0, level)
             out.append(level)
             plane = level
         return out
