@@ -89,7 +89,7 @@ def _collinear(func: str, name: str, p: np.ndarray) -> None:
         raise ValueError(f"{func}: the points of {name!r} are all collinear (or identical)")
 
 
-def _usable(P: Any) -> bool:
+def usable(P: Any) -> bool:
     """Whether ``P`` is a contiguous (N, 2) float64 array, which :func:`_points` takes as it
     is when it is finite."""
     return type(P) is np.ndarray and P.dtype == np.float64 and P.dtype.isnative and \
@@ -106,7 +106,7 @@ def conditioned_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[Any, .
     same order; the scatter matrices of the collinearity test are one product, whose rounding
     the test's margin covers whatever its order). The coordinates are ``x·s + tx`` (``x·s``
     is what ``apply(similarity(s, tx, ty), p)`` sums, ``x·s + y·0``)."""
-    if _usable(Pa) and _usable(Pb) and Pa.shape[0] == Pb.shape[0] >= min_rows:
+    if usable(Pa) and usable(Pb) and Pa.shape[0] == Pb.shape[0] >= min_rows:
         P = np.concatenate((Pa.T, Pb.T))
         fast = bool(np.isfinite(P).all())
     else:
@@ -156,7 +156,7 @@ def _points(P: Any, func: str, name: str) -> np.ndarray:
     """``check_points(P, func, name)``; a finite, contiguous (N, 2) float64 array as it is
     (check_points' copy keeps its layout, so the sums over it are the same; nothing here writes
     to it)."""
-    if _usable(P) and np.isfinite(P).all():
+    if usable(P) and np.isfinite(P).all():
         return P
     return check_points(P, func, name, ncols=2)
 
@@ -324,6 +324,8 @@ def scale_unit33(M: np.ndarray) -> np.ndarray:
 
 
 def check_how(how: Any, func: str, allow_ransac: bool = True, name: str = "how") -> str:
+    if type(how) is str and (how in METHODS or (allow_ransac and how == "ransac")):
+        return how  # as check_choice returns it, in a fraction of its time
     return check_choice(how, METHODS + (("ransac",) if allow_ransac else ()), func, name)
 
 

@@ -22,8 +22,10 @@ from ._estimate import (
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
+    solve,
     solve_conditioned_batch,
     svd,
+    usable,
 )
 from .homography import RansacResult, check_matrix33
 
@@ -53,6 +55,29 @@ def _fit(pa: np.ndarray, pb: np.ndarray, how: str, q: np.ndarray | None = None,
     f, Ta, Tb = fit_conditioned(pa, pb, _design, how, "fmatrix", "fundamental matrix", q, ca,
                                 cb, normal=True)
     return scale_unit33(Tb.T @ _rank2(f.reshape(3, 3)) @ Ta)
+
+
+def _fit_usable(Pa: Any, Pb: Any, how: str) -> np.ndarray | None:
+    """:func:`_fit` of two contiguous, finite (N, 2) float64 point sets that are certainly not
+    collinear, by one kernel call for the conditioning and the design matrix (the bits of
+    :func:`_estimate.conditioned_pair` and :func:`_design`: tested); None for any other
+    input, which the caller checks (and rejects) as before."""
+    if not (usable(Pa) and usable(Pb)) or Pa.shape[0] != Pb.shape[0] or Pa.shape[0] < 8:
+        return None
+    if not _KERNEL:
+        from .._kernels import load
+
+        _KERNEL.append(load("_mv"))
+    T = np.empty((2, 3, 3))
+    At = np.empty((9, Pa.shape[0]))
+    if not _KERNEL[0].fmatrix_design(Pa.ravel("K"), Pa.flags.c_contiguous, Pb.ravel("K"),
+                                     Pb.flags.c_contiguous, T, At):
+        return None
+    f = solve(At.T, how, "fmatrix", "fundamental matrix", normal=True)
+    return scale_unit33(T[1].T @ _rank2(f.reshape(3, 3)) @ T[0])
+
+
+_KERNEL: list[Any] = []  # the _mv kernel module, loaded at the first fit
 
 
 def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:
@@ -158,8 +183,11 @@ def fmatrix(
     """
     how = check_how(how, "fmatrix")
     if how != "ransac":
-        pa, pb, q, ca, cb = conditioned_pair("fmatrix", Pa, Pb, 8)
-        F = _fit(pa, pb, how, q, ca, cb)
+        F = _fit_usable(Pa, Pb, how)
+        pa, pb = Pa, Pb
+        if F is None:
+            pa, pb, q, ca, cb = conditioned_pair("fmatrix", Pa, Pb, 8)
+            F = _fit(pa, pb, how, q, ca, cb)
         if log.isEnabledFor(logging.INFO):  # the distances cost as much as the fit
             log.info("fmatrix: maximum residual %f pix",
                      float(_line_distances(F, pa, pb)[:, 0].max()))

@@ -1,0 +1,105 @@
+"""The ``_mv`` kernel (issue 27): fmatrix's conditioning and design matrix in one call, bit for
+bit the NumPy code it replaces (``_estimate.condition`` and ``fundamental._design``), in every
+backend, and fmatrix through it bit for bit fmatrix through the checked path."""
+
+from __future__ import annotations
+
+import importlib
+
+import numpy as np
+import pytest
+
+import mvt
+from mvt._kernels import _compiled, load
+
+fm = importlib.import_module("mvt.multiview.fundamental")
+_estimate = importlib.import_module("mvt.multiview._estimate")
+
+BACKENDS = ["python", "numpy"] + (["pythran"] if _compiled("_pnm") is not None else [])
+# point counts around NumPy's pairwise-sum blocks (8 partial sums, runs of 128 halved)
+SIZES = [8, 9, 15, 16, 17, 127, 128, 129, 255, 256, 257, 1000, 1031, 2050]
+
+
+def _points(rng, n, order, scale):
+    p = rng.normal(size=(n, 2)) * scale + rng.normal(size=2) * 100
+    return np.asfortranarray(p) if order == "F" else p
+
+
+def _reference(pa, pb):
+    """The conditioning and the transposed design matrix as the NumPy path computes them."""
+    q, ca, cb, _ = _estimate.condition(np.concatenate((pa.T, pb.T)), pa, pb)
+    return np.stack([_estimate.similarity(*ca), _estimate.similarity(*cb)]), fm._design(q).T
+
+
+def _kernel(backend, pa, pb):
+    T = np.full((2, 3, 3), np.nan)
+    At = np.full((9, len(pa)), np.nan)
+    ok = load("_mv", backend).fmatrix_design(pa.ravel("K"), pa.flags.c_contiguous,
+                                             pb.ravel("K"), pb.flags.c_contiguous, T, At)
+    return ok, T, At
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("orders", ["CC", "CF", "FC", "FF"])
+def test_fmatrix_design_is_the_numpy_conditioning_bit_for_bit(backend, orders):
+    rng = np.random.default_rng(len(backend) * 7 + ord(orders[0]) + 3 * ord(orders[1]))
+    sizes = SIZES if backend != "python" else SIZES[:10]
+    for n in sizes:
+        for scale in (1e-3, 1.0, 300.0):
+            pa = _points(rng, n, orders[0], scale)
+            pb = _points(rng, n, orders[1], 1.0)
+            ok, T, At = _kernel(backend, pa, pb)
+            T0, At0 = _reference(pa, pb)
+            assert ok is True or ok == 1
+            np.testing.assert_array_equal(T, T0)
+            np.testing.assert_array_equal(At, At0)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_fmatrix_design_refuses_what_the_checked_path_must_decide(backend):
+    rng = np.random.default_rng(5)
+    pa, pb = rng.uniform(0, 640, (20, 2)), rng.uniform(0, 640, (20, 2))
+    assert _kernel(backend, pa, pb)[0]
+    for bad in (np.nan, np.inf, -np.inf):
+        p = pa.copy()
+        p[7, 1] = bad
+        assert not _kernel(backend, p, pb)[0]
+        assert not _kernel(backend, pb, np.asfortranarray(p))[0]
+    line = np.column_stack([np.arange(20.0), 2.0 * np.arange(20.0) + 1])
+    assert not _kernel(backend, line, pb)[0]
+    assert not _kernel(backend, pa, np.full((20, 2), 3.0))[0]  # one point repeated
+    assert not _kernel(backend, pa * 1e160, pb)[0]  # squares that could overflow
+    assert not _kernel(backend, pa, pb * 1e-160 + 1.0)[0]  # a spread the sums lose
+
+
+def _checked(pa, pb, how):
+    """fmatrix by the checked path of conditioned_pair and _fit, which the kernel bypasses."""
+    pa, pb, q, ca, cb = _estimate.conditioned_pair("fmatrix", pa, pb, 8)
+    return fm._fit(pa, pb, how, q, ca, cb)
+
+
+@pytest.mark.parametrize("how", ["eig", "lsq", "svd", "pinv"])
+def test_fmatrix_through_the_kernel_is_the_checked_fit(how):
+    rng = np.random.default_rng(11)
+    C = mvt.camcalp(mvt.pulnix())
+    for n in (8, 9, 20, 200, 1000):
+        X = rng.random((n, 3))
+        pa = mvt.camera(C, X, mvt.transl(0, 0, 4))  # Fortran-ordered, as camera returns
+        pb = mvt.camera(C, X, mvt.transl(0, 0, 4), mvt.transl(1, 1, 0) @ mvt.trotx(0.5))
+        pb = pb + rng.normal(0, 0.3, pb.shape)
+        for a, b in ((pa, pb), (np.ascontiguousarray(pa), pb),
+                     (pa, np.ascontiguousarray(pb))):
+            assert fm._fit_usable(a, b, how) is not None  # the case under test
+            np.testing.assert_array_equal(mvt.fmatrix(a, b, how), _checked(a, b, how))
+
+
+def test_fmatrix_rejects_as_before_what_the_kernel_refuses():
+    rng = np.random.default_rng(12)
+    pa, pb = rng.uniform(0, 640, (20, 2)), rng.uniform(0, 640, (20, 2))
+    p = pa.copy()
+    p[3, 0] = np.nan
+    with pytest.raises(ValueError, match="fmatrix: .*'Pa'.*NaN"):
+        mvt.fmatrix(p, pb, "eig")
+    line = np.column_stack([np.arange(20.0), 2.0 * np.arange(20.0) + 1])
+    with pytest.raises(ValueError, match="fmatrix: the points of 'Pb' are all collinear"):
+        mvt.fmatrix(pa, line, "eig")
