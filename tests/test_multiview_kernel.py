@@ -1,6 +1,7 @@
-"""The ``_mv`` kernel (issue 27): fmatrix's conditioning and design matrix in one call, bit for
-bit the NumPy code it replaces (``_estimate.condition`` and ``fundamental._design``), in every
-backend, and fmatrix through it bit for bit fmatrix through the checked path."""
+"""The ``_mv`` kernel (issue 27), in every backend: fmatrix's conditioning and design matrix in
+one call, bit for bit the NumPy code it replaces (``_estimate.condition`` and
+``fundamental._design``), and fmatrix through it bit for bit fmatrix through the checked path;
+homography RANSAC's conditioning of its samples, bases, scaling and inlier masks."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ import mvt
 from mvt._kernels import _compiled, load
 
 fm = importlib.import_module("mvt.multiview.fundamental")
+hm = importlib.import_module("mvt.multiview.homography")
 _estimate = importlib.import_module("mvt.multiview._estimate")
 
 BACKENDS = ["python", "numpy"] + (["pythran"] if _compiled("_pnm") is not None else [])
@@ -103,3 +105,99 @@ def test_fmatrix_rejects_as_before_what_the_kernel_refuses():
     line = np.column_stack([np.arange(20.0), 2.0 * np.arange(20.0) + 1])
     with pytest.raises(ValueError, match="fmatrix: the points of 'Pb' are all collinear"):
         mvt.fmatrix(pa, line, "eig")
+
+
+def _samples(rng, n, B):
+    idx = np.array([rng.choice(n, size=4, replace=False) for _ in range(B)])
+    return idx
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_homography_bases_are_the_batched_conditioning(backend):
+    rng = np.random.default_rng(21)
+    for scale in (1e-3, 1.0, 1e4):
+        pa, pb = rng.uniform(0, 640, (50, 2)) * scale, rng.uniform(0, 640, (50, 2))
+        pa[:5] = pa[0]  # repeated points: samples with a zero spread (s = 1)
+        idx = _samples(rng, 50, 30)
+        idx[:3] = [0, 1, 2, 3]
+        B = len(idx)
+        S = np.full((4 * B, 3, 3), np.nan)
+        X = np.full((2 * B, 3, 4), np.nan)
+        load("_mv", backend).homography_bases(pa, pb, idx, S, X)
+        both = np.concatenate([pa[idx], pb[idx]])
+        T = _estimate.normaliser_batch(both)
+        np.testing.assert_array_equal(S[:2 * B], T)
+        np.testing.assert_array_equal(X[:, :2], np.swapaxes(_estimate.apply_batch(T, both), 1, 2))
+        np.testing.assert_array_equal(X[:, 2], 1.0)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_homography_scale_bases(backend):
+    rng = np.random.default_rng(22)
+    B = 6
+    X = rng.normal(size=(2 * B, 3, 4))
+    lam = rng.normal(size=(2 * B, 3))
+    lam[1, 2] = np.nan  # singular basis of sample 1 in the first image
+    lam[B + 3, 0] = 1e-12  # a nearly degenerate one of sample 3 in the second
+    lam[4] = [1e5, 2e5, -3e5]  # large but within 1e10 of 1
+    S = np.full((4 * B, 3, 3), np.nan)
+    ok = np.ones(B, dtype=bool)
+    load("_mv", backend).homography_scale_bases(X, lam, S, ok)
+    np.testing.assert_array_equal(ok, [True, False, True, False, True, True])
+    for j in range(2 * B):
+        want = X[j, :, :3] * lam[j] if ok[j % B] else np.eye(3)
+        np.testing.assert_array_equal(S[2 * B + j], want)
+    assert np.isnan(S[:2 * B]).all()  # the conditionings are not touched
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_scale_unit33_kernel(backend):
+    rng = np.random.default_rng(23)
+    M = rng.normal(size=(7, 3, 3))
+    M[2, 2, 2] = 0.0
+    M[3, 2, 2] = 1e-12
+    M[4, 0, 1] = np.nan
+    out = np.empty_like(M)
+    other = np.zeros(7, dtype=bool)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        load("_mv", backend).scale_unit33(M, out, other)
+        np.testing.assert_array_equal(out, M / M[:, 2:3, 2:3])
+    np.testing.assert_array_equal(other, [False, False, True, True, True, False, False])
+    np.testing.assert_array_equal(_estimate.scale_unit33_batch(M[[0, 2, 3]]),
+                                  [_estimate.scale_unit33(M[j]) for j in (0, 2, 3)])
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("thresh", [2.0, 5.0, 1e-120, 1e120])
+def test_homography_within_is_hypot_of_the_transfer(backend, thresh):
+    rng = np.random.default_rng(24)
+    p = rng.uniform(0, 640, (300, 2))
+    H = np.stack([np.eye(3) + rng.normal(0, 1e-3, (3, 3)) for _ in range(5)])
+    H[:, 2, 2] = 1.0
+    H[4, 2] = [1e-2, 0.0, -3.2]  # points mapped to infinity: not within
+    q = np.empty_like(p)
+    load("_colour").homtrans(p, np.ascontiguousarray(H[0]), q)
+    d = rng.normal(size=(300, 2))
+    r = thresh * rng.choice([0.5, 1.0, 1.5], 300)  # inside, at and outside the threshold
+    q += d * (r / np.hypot(d[:, 0], d[:, 1]))[:, None]
+    q[7] = np.inf
+    lo, hi = hm._near(thresh)
+    mask = np.empty((5, 300), dtype=bool)
+    counts = np.empty(5, dtype=np.int64)
+    first = np.ones((5, 300), dtype=bool)
+    first[:, ::3] = False
+    K = load("_mv", backend)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for both in (False, True):
+            mask[:] = first
+            K.homography_within(p, q, H, thresh, lo, hi, both, mask, counts)
+            for r in range(5):
+                t = np.empty_like(p)
+                load("_colour").homtrans(p, np.ascontiguousarray(H[r]), t)
+                want = np.hypot(*(t - q).T) <= thresh
+                if both:
+                    want &= first[r]
+                np.testing.assert_array_equal(mask[r], want)
+                assert counts[r] == want.sum()
+    assert 0 < counts[0] < 300
+

@@ -175,3 +175,144 @@ def fmatrix_design(a, a_rows, b, b_rows, T, At):
         At[7, i] = ya
         At[8, i] = 1.0
     return True
+
+
+def _basis(p, idx, j, T, X, o):
+    """``normaliser_batch`` and ``apply_batch`` of the sample ``p[idx[j]]`` into ``T[o]`` and
+    the columns of ``X[o]`` (rows x, y, 1): every sum from 0, in the order of the points."""
+    k = idx.shape[1]
+    cx = 0.0
+    cy = 0.0
+    for t in range(k):
+        i = idx[j, t]
+        cx += p[i, 0]
+        cy += p[i, 1]
+    cx /= k
+    cy /= k
+    dist = 0.0
+    for t in range(k):
+        i = idx[j, t]
+        dx = p[i, 0] - cx
+        dy = p[i, 1] - cy
+        dist += np.sqrt(dx * dx + dy * dy)
+    dist /= k
+    s = np.sqrt(2.0) / dist if dist > 0 else 1.0
+    tx = -s * cx
+    ty = -s * cy
+    for t in range(k):
+        i = idx[j, t]
+        X[o, 0, t] = p[i, 0] * s + tx
+        X[o, 1, t] = p[i, 1] * s + ty
+        X[o, 2, t] = 1.0
+    T[o, 0, 0] = s
+    T[o, 0, 1] = 0.0
+    T[o, 0, 2] = tx
+    T[o, 1, 0] = 0.0
+    T[o, 1, 1] = s
+    T[o, 1, 2] = ty
+    T[o, 2, 0] = 0.0
+    T[o, 2, 1] = 0.0
+    T[o, 2, 2] = 1.0
+
+
+#pythran export homography_bases(float64[:, :] order(C), float64[:, :] order(C), int64[:, :] order(C), float64[:, :, :] order(C), float64[:, :, :] order(C))  # noqa: E501
+def homography_bases(pa, pb, idx, S, X):
+    """The B samples ``idx`` (B, k) of the points pa, pb (N, 2) conditioned
+    (``_estimate.normaliser_batch``): the similarities of pa's into ``S[:B]``, of pb's into
+    ``S[B:2B]``, and the conditioned homogeneous points ``[x, y, 1]`` as the columns of
+    ``X[j]`` (pa's) and ``X[B + j]`` (pb's), (2B, 3, k)."""
+    B = idx.shape[0]
+    for j in range(B):
+        _basis(pa, idx, j, S, X, j)
+        _basis(pb, idx, j, S, X, B + j)
+
+
+#pythran export homography_scale_bases(float64[:, :, :] order(C), float64[:, :] order(C), float64[:, :, :] order(C), bool[:])  # noqa: E501
+def homography_scale_bases(X, lam, S, ok):
+    """The projective bases ``M = X[:, :, :3]·diag(lam)`` of the B samples into ``S[2B:4B]``
+    (pa's, then pb's), and ``ok[j]``: the four area ratios ``|lam|`` of sample j in both
+    images within (1e-10, 1e10) of each other and of 1 (``homography._fit_batch``); a
+    sample not ok gets the identity for both bases."""
+    B = ok.shape[0]
+    for j in range(B):
+        ok[j] = _spread_basis(lam, j) and _spread_basis(lam, B + j)
+    for j in range(2 * B):
+        o = 2 * B + j
+        if ok[j - B if j >= B else j]:
+            for r in range(3):
+                for c in range(3):
+                    S[o, r, c] = X[j, r, c] * lam[j, c]
+        else:
+            for r in range(3):
+                for c in range(3):
+                    S[o, r, c] = 0.0
+                S[o, r, r] = 1.0
+
+
+def _spread_basis(lam, j):
+    a0 = abs(lam[j, 0])
+    a1 = abs(lam[j, 1])
+    a2 = abs(lam[j, 2])
+    if a0 != a0 or a1 != a1 or a2 != a2:  # NaN: a singular basis
+        return False
+    return min(min(a0, a1), min(a2, 1.0)) > 1e-10 * max(max(a0, a1), max(a2, 1.0))
+
+
+#pythran export scale_unit33(float64[:, :, :] order(C), float64[:, :, :] order(C), bool[:])
+def scale_unit33(M, out, other):
+    """``M[j] / M[j, 2, 2]`` into ``out[j]`` for each 3x3 ``M[j]``, and ``other[j]`` True
+    where ``|M[j, 2, 2]|`` is not above 1e-10 times its largest ``|element|`` (or an element
+    is NaN): ``_estimate.scale_unit33`` scales those to unit norm instead."""
+    for j in range(M.shape[0]):
+        big = 0.0
+        nan = False
+        for r in range(3):
+            for c in range(3):
+                a = abs(M[j, r, c])
+                if a != a:
+                    nan = True
+                elif a > big:
+                    big = a
+        m = M[j, 2, 2]
+        other[j] = nan or not abs(m) > 1e-10 * big
+        for r in range(3):
+            for c in range(3):
+                out[j, r, c] = M[j, r, c] / m
+
+
+#pythran export homography_within(float64[:, :] order(C), float64[:, :] order(C), float64[:, :, :] order(C), float, float, float, bool, bool[:, :] order(C), int64[:])  # noqa: E501
+def homography_within(p, q, H, thresh, lo, hi, both, mask, counts):
+    """``mask[r, i]``: whether the point p[i] mapped by ``H[r]`` (each sum left to right,
+    then the division, as ``homtrans``) is within ``thresh`` of q[i], as ``numpy.hypot``
+    decides it (NaN: not within); ``both``: and ``mask[r, i]`` already. ``counts[r]``: the
+    number of True in ``mask[r]``. ``hypot(u, v)`` is computed only where ``u² + v²`` is
+    between ``lo`` and ``hi``, ``(thresh·(1 ∓ 1e-9))²`` (``homography._within``)."""
+    n = p.shape[0]
+    exact = not (1e-100 < thresh < 1e100)  # the squares would underflow or overflow
+    for r in range(H.shape[0]):
+        h00, h01, h02 = H[r, 0, 0], H[r, 0, 1], H[r, 0, 2]
+        h10, h11, h12 = H[r, 1, 0], H[r, 1, 1], H[r, 1, 2]
+        h20, h21, h22 = H[r, 2, 0], H[r, 2, 1], H[r, 2, 2]
+        count = 0
+        for i in range(n):
+            if both and not mask[r, i]:
+                continue
+            x = p[i, 0]
+            y = p[i, 1]
+            s = h20 * x + h21 * y + h22
+            u = (h00 * x + h01 * y + h02) / s - q[i, 0]
+            v = (h10 * x + h11 * y + h12) / s - q[i, 1]
+            if exact:
+                ok = np.hypot(u, v) <= thresh
+            else:
+                d2 = u * u + v * v
+                if d2 <= lo:
+                    ok = True
+                elif d2 > hi:
+                    ok = False
+                else:  # near the threshold, or NaN
+                    ok = np.hypot(u, v) <= thresh
+            mask[r, i] = ok
+            if ok:
+                count += 1
+        counts[r] = count

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fmatrix_design"]
+__all__ = ["fmatrix_design", "homography_bases", "homography_scale_bases", "homography_within",
+           "scale_unit33"]
 
 
 def _condition(p: np.ndarray, rows: bool, n: int, T: np.ndarray, k: int,
@@ -49,3 +50,85 @@ def fmatrix_design(a: np.ndarray, a_rows: bool, b: np.ndarray, b_rows: bool, T: 
     At[7] = ya
     At[8] = 1.0
     return True
+
+
+def homography_bases(pa: np.ndarray, pb: np.ndarray, idx: np.ndarray, S: np.ndarray,
+                     X: np.ndarray) -> None:
+    """The samples ``idx`` (B, k) of pa, pb conditioned: similarities into ``S[:2B]``, the
+    conditioned homogeneous points as the columns of ``X`` (2B, 3, k)."""
+    B, k = idx.shape
+    p = np.concatenate([pa[idx], pb[idx]])
+    c = np.add.reduce(p, axis=1) / k
+    d = p - c[:, None, :]
+    d *= d
+    r = np.add.reduce(d, axis=2)
+    np.sqrt(r, out=r)
+    dist = np.add.reduce(r, axis=1) / k
+    s = np.ones_like(dist)
+    pos = dist > 0
+    s[pos] = np.sqrt(2.0) / dist[pos]
+    T = S[:2 * B]
+    T[:] = 0.0
+    T[:, 0, 0] = T[:, 1, 1] = s
+    T[:, :2, 2] = -s[:, None] * c
+    T[:, 2, 2] = 1.0
+    X[:, :2] = np.swapaxes(p * s[:, None, None] + T[:, None, :2, 2], 1, 2)
+    X[:, 2] = 1.0
+
+
+def homography_scale_bases(X: np.ndarray, lam: np.ndarray, S: np.ndarray,
+                           ok: np.ndarray) -> None:
+    """The bases ``X[:, :, :3]·diag(lam)`` into ``S[2B:4B]``, the identity where ``ok`` is
+    False."""
+    B = len(ok)
+    with np.errstate(invalid="ignore"):  # NaN: a singular basis, not ok
+        a = np.abs(lam)
+        good = np.minimum(a.min(axis=1), 1.0) > 1e-10 * np.maximum(a.max(axis=1), 1.0)
+    ok[:] = good[:B] & good[B:]
+    M = S[2 * B:]
+    np.multiply(X[:, :, :3], lam[:, None, :], out=M)
+    M[:B][~ok] = np.eye(3)
+    M[B:][~ok] = np.eye(3)
+
+
+def scale_unit33(M: np.ndarray, out: np.ndarray, other: np.ndarray) -> None:
+    """``M[j] / M[j, 2, 2]`` into ``out``; ``other``: where that element is too small."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        big = np.abs(M).reshape(len(M), 9).max(axis=1)
+        np.divide(M, M[:, 2:3, 2:3], out=out)
+        other[:] = ~(np.abs(M[:, 2, 2]) > 1e-10 * big)
+
+
+def homography_within(p: np.ndarray, q: np.ndarray, H: np.ndarray, thresh: float, lo: float,
+                      hi: float, both: bool, mask: np.ndarray, counts: np.ndarray) -> None:
+    """``mask[r, i]``: whether ``H[r]`` maps p[i] within ``thresh`` of q[i] (and ``mask``
+    already, with ``both``), as ``numpy.hypot`` decides it; ``counts``: the True per row."""
+    x, y = p[:, 0], p[:, 1]
+    h = H[..., None]
+    with np.errstate(all="ignore"):  # NaN and inf: not within
+        s = h[:, 2, 0] * x
+        s += h[:, 2, 1] * y
+        s += h[:, 2, 2]
+        u = h[:, 0, 0] * x
+        u += h[:, 0, 1] * y
+        u += h[:, 0, 2]
+        u /= s
+        u -= q[:, 0]
+        v = h[:, 1, 0] * x
+        v += h[:, 1, 1] * y
+        v += h[:, 1, 2]
+        v /= s
+        v -= q[:, 1]
+        if not 1e-100 < thresh < 1e100:  # the squares would underflow or overflow
+            ok = np.hypot(u, v) <= thresh
+        else:
+            d2 = np.multiply(u, u, out=s)
+            d2 += v * v
+            ok = d2 <= lo
+            near = ~(ok | (d2 > hi))  # and NaN
+            if near.any():
+                ok[near] = np.hypot(u[near], v[near]) <= thresh
+    if both:
+        ok &= mask
+    mask[:] = ok
+    counts[:] = ok.sum(axis=1)

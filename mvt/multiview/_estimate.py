@@ -438,12 +438,27 @@ def _lstsq_batch(M: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def scale_unit33_batch(M: np.ndarray) -> np.ndarray:
-    """:func:`scale_unit33` of each of a stack (B, 3, 3)."""
-    big = np.abs(M).reshape(len(M), 9).max(axis=1)
-    out = M / M[:, 2:3, 2:3]
-    for i in np.flatnonzero(~(np.abs(M[:, 2, 2]) > 1e-10 * big)):
+    """:func:`scale_unit33` of each of a stack (B, 3, 3): the divisions by one kernel call,
+    the rare matrices scaled to unit norm by :func:`scale_unit33` itself."""
+    M = np.ascontiguousarray(M)
+    out = np.empty_like(M)
+    other = np.empty(len(M), dtype=bool)
+    kernel().scale_unit33(M, out, other)
+    for i in np.flatnonzero(other):
         out[i] = scale_unit33(M[i])
     return out
+
+
+def kernel() -> Any:
+    """The ``_mv`` kernel module (loaded at the first call)."""
+    if not _KERNEL:
+        from .._kernels import load
+
+        _KERNEL.append(load("_mv"))
+    return _KERNEL[0]
+
+
+_KERNEL: list[Any] = []
 
 
 def draw_samples(gen: np.random.Generator, n: int, k: int, m: int) -> np.ndarray:

@@ -17,6 +17,7 @@ from ._estimate import (
     conditioned_pair,
     fit_conditioned,
     fit_each,
+    kernel,
     normaliser,
     ransac,
     ransac_args,
@@ -64,20 +65,13 @@ def _fit_usable(Pa: Any, Pb: Any, how: str) -> np.ndarray | None:
     input, which the caller checks (and rejects) as before."""
     if not (usable(Pa) and usable(Pb)) or Pa.shape[0] != Pb.shape[0] or Pa.shape[0] < 8:
         return None
-    if not _KERNEL:
-        from .._kernels import load
-
-        _KERNEL.append(load("_mv"))
     T = np.empty((2, 3, 3))
     At = np.empty((9, Pa.shape[0]))
-    if not _KERNEL[0].fmatrix_design(Pa.ravel("K"), Pa.flags.c_contiguous, Pb.ravel("K"),
+    if not kernel().fmatrix_design(Pa.ravel("K"), Pa.flags.c_contiguous, Pb.ravel("K"),
                                      Pb.flags.c_contiguous, T, At):
         return None
     f = solve(At.T, how, "fmatrix", "fundamental matrix", normal=True)
     return scale_unit33(T[1].T @ _rank2(f.reshape(3, 3)) @ T[0])
-
-
-_KERNEL: list[Any] = []  # the _mv kernel module, loaded at the first fit
 
 
 def _design_batch(pa: np.ndarray, pb: np.ndarray) -> np.ndarray:

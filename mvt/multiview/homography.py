@@ -11,14 +11,13 @@ from .._records import RecordArray
 from .._util import check_array, check_points, describe
 from ._estimate import (
     _GUFUNCS,
-    apply_batch,
     check_how,
     check_pair,
     conditioned_pair,
     fit_conditioned,
     fit_each,
     inv,
-    normaliser_batch,
+    kernel,
     ransac,
     ransac_args,
     scale_unit33,
@@ -91,24 +90,34 @@ def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np
     9x9 system cost as much as OpenCV's whole RANSAC; the hypotheses move by rounding only,
     and RANSAC's result, refitted on the consensus set, is the same."""
     del how
-    B = len(pa)
-    both = np.concatenate([pa, pb])
-    T = normaliser_batch(both)
+    B, k = pa.shape[:2]
+    return _fit_samples(np.ascontiguousarray(pa.reshape(B * k, 2)),
+                        np.ascontiguousarray(pb.reshape(B * k, 2)),
+                        np.arange(B * k).reshape(B, k))
+
+
+def _fit_samples(pa: np.ndarray, pb: np.ndarray, idx: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_fit_batch` of the samples ``pa[idx]``, ``pb[idx]`` for C-contiguous (N, 2)
+    point sets and indices (B, 4) into them: the conditioning and the bases are two kernel
+    calls around the stacked solve, with the operations (and bits) of the NumPy form
+    (``_kernels/_mv_np.py``): a third of the NumPy calls."""
+    idx = np.ascontiguousarray(idx, dtype=np.int64)
+    B = len(idx)
+    K = kernel()
+    S = np.empty((4 * B, 3, 3))  # Ta, Tb (the conditionings), Ma, Mb (the bases) of each
     X = np.empty((2 * B, 3, 4))
-    X[:, :2] = np.swapaxes(apply_batch(T, both), 1, 2)
-    X[:, 2] = 1.0
+    K.homography_bases(pa, pb, idx, S, X)
+    ok = np.empty(B, dtype=bool)
     with np.errstate(all="ignore"):  # a singular basis gives NaN, rejected below
         if _GUFUNCS is not None:
             lam = _GUFUNCS.solve1(X[:, :, :3], X[:, :, 3], signature="dd->d")
         else:  # pragma: no cover - another NumPy
             lam = np.linalg.solve(X[:, :, :3], X[:, :, 3:])[..., 0]
-        a = np.abs(lam)
-        good = np.minimum(a.min(axis=1), 1.0) > 1e-10 * np.maximum(a.max(axis=1), 1.0)
-        M = X[:, :, :3] * lam[:, None, :]
-        ok = good[:B] & good[B:]
-        M[:B][~ok] = np.eye(3)  # degenerate: any invertible stand-in, dropped by the mask
-        M[B:][~ok] = np.eye(3)
-        H = inv(T[B:]) @ (M[B:] @ inv(M[:B])) @ T[:B]
+        # M = [x1 x2 x3]·diag(λ) of each set, the identity for both where not ok
+        K.homography_scale_bases(X, np.ascontiguousarray(lam), S, ok)
+        W = inv(S[B:3 * B])  # Tb⁻¹ and Ma⁻¹ by one call
+        H = W[:B] @ (S[3 * B:] @ W[B:]) @ S[:B]
     return scale_unit33_batch(H), ok
 
 
@@ -116,36 +125,26 @@ def _within(p: np.ndarray, H: np.ndarray, q: np.ndarray, thresh: float) -> np.nd
     """(B, N) mask ``|homtrans(H[i], p) - q| <= thresh`` for a stack of homographies (B, 3, 3),
     as the homtrans kernel and ``numpy.hypot`` decide it (NaN: outside). With stacks of D
     point sets p, q (D, N, 2) and of homographies (D, B, 3, 3), the (D, B, N) masks of each
-    set under its homographies (RANSAC's two directions in one pass: half the NumPy calls).
+    set under its homographies.
 
     The transfer has the bits of the kernel (each sum left to right, then the division). The
     distance ``hypot(u, v)`` (within an ulp of sqrt(u² + v²)) is computed only where
     ``u² + v²`` is within 1e-9 of ``thresh²``; elsewhere the squared distance, within a few
-    ulps of the true one, decides the same way."""
-    x, y = p[..., None, :, 0], p[..., None, :, 1]
-    h = H[..., None]
-    s = h[..., 2, 0, :] * x
-    s += h[..., 2, 1, :] * y
-    s += h[..., 2, 2, :]
-    u = h[..., 0, 0, :] * x
-    u += h[..., 0, 1, :] * y
-    u += h[..., 0, 2, :]
-    u /= s
-    u -= q[..., None, :, 0]
-    v = h[..., 1, 0, :] * x
-    v += h[..., 1, 1, :] * y
-    v += h[..., 1, 2, :]
-    v /= s
-    v -= q[..., None, :, 1]
-    if not 1e-100 < thresh < 1e100:  # the squares would underflow or overflow
-        return np.hypot(u, v) <= thresh
-    d2 = np.multiply(u, u, out=s)
-    d2 += v * v
-    ok = d2 <= (thresh * (1 - 1e-9)) ** 2
-    near = ~(ok | (d2 > (thresh * (1 + 1e-9)) ** 2))  # and NaN
-    if near.any():
-        ok[near] = np.hypot(u[near], v[near]) <= thresh
-    return ok
+    ulps of the true one, decides the same way (``_kernels._mv.homography_within``)."""
+    if p.ndim == 3:
+        return np.stack([_within(p[d], H[d], q[d], thresh) for d in range(len(p))])
+    mask = np.empty((H.shape[0], p.shape[0]), dtype=bool)
+    counts = np.empty(H.shape[0], dtype=np.int64)
+    lo, hi = _near(thresh)
+    kernel().homography_within(np.ascontiguousarray(p), np.ascontiguousarray(q),
+                               np.ascontiguousarray(H), float(thresh), lo, hi, False, mask,
+                               counts)
+    return mask
+
+
+def _near(thresh: float) -> tuple[float, float]:
+    """The squared distances between which ``hypot`` decides: ``(thresh·(1 ∓ 1e-9))²``."""
+    return (thresh * (1 - 1e-9)) ** 2, (thresh * (1 + 1e-9)) ** 2
 
 
 def homography(
@@ -263,18 +262,22 @@ def homography(
         return e
 
     def fit_batch(idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return fit_each(lambda i: _fit_batch(pa[i], pb[i], how2), fit, idx)
+        return fit_each(lambda i: _fit_samples(pa, pb, i), fit, idx)
 
-    forward_back, back_forward = np.stack([pa, pb]), np.stack([pb, pa])
+    within = kernel().homography_within
+    lo, hi = _near(th)
 
     def inliers_batch(Hs: np.ndarray) -> np.ndarray:
         try:
             His = inv(Hs)
         except np.linalg.LinAlgError:  # one of them singular: each alone
             return np.array([np.all(errors(H) <= th, axis=1) for H in Hs])
-        with np.errstate(all="ignore"):
-            ok = _within(forward_back, np.stack([Hs, His]), back_forward, th)
-        return ok[0] & ok[1]
+        # _within both ways: the points within th of their transfer by H, and back by H⁻¹
+        mask = np.empty((len(Hs), len(pa)), dtype=bool)
+        counts = np.empty(len(Hs), dtype=np.int64)
+        within(pa, pb, Hs, th, lo, hi, False, mask, counts)
+        within(pb, pa, His, th, lo, hi, True, mask, counts)
+        return mask
 
     H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng, fit_batch,
                         inliers_batch)
