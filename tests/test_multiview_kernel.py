@@ -201,3 +201,81 @@ def test_homography_within_is_hypot_of_the_transfer(backend, thresh):
                 assert counts[r] == want.sum()
     assert 0 < counts[0] < 300
 
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("orders", ["CC", "FC", "CF"])
+def test_homography_design_is_the_numpy_design_bit_for_bit(backend, orders):
+    rng = np.random.default_rng(31 + len(backend) + ord(orders[0]))
+    for n in (5, 8, 17, 130, 700):
+        pa = _points(rng, n, orders[0], 50.0)
+        pb = _points(rng, n, orders[1], 0.01)
+        T = np.full((2, 3, 3), np.nan)
+        At = np.full((9, 2 * n), np.nan)
+        assert load("_mv", backend).homography_design(
+            pa.ravel("K"), pa.flags.c_contiguous, pb.ravel("K"), pb.flags.c_contiguous, T,
+            np.empty((4, n)), At)
+        q, ca, cb, _ = _estimate.condition(np.concatenate((pa.T, pb.T)), pa, pb)
+        np.testing.assert_array_equal(T[0], _estimate.similarity(*ca))
+        np.testing.assert_array_equal(T[1], _estimate.similarity(*cb))
+        assert At.tobytes() == np.ascontiguousarray(hm._design(q).T).tobytes()  # -0.0 too
+
+
+@pytest.mark.parametrize("how", ["eig", "lsq", "svd", "pinv"])
+def test_homography_through_the_kernel_is_the_checked_fit(how):
+    rng = np.random.default_rng(32)
+    for n in (5, 12, 300):
+        H = np.eye(3) + rng.normal(0, 0.05, (3, 3))
+        pa = rng.uniform(0, 640, (n, 2))
+        pb = mvt.homtrans(H, pa) + rng.normal(0, 0.5, (n, 2))
+        for a, b in ((pa, pb), (np.asfortranarray(pa), pb)):
+            assert hm._fit_usable(a, b, how) is not None  # the case under test
+            a2, b2, q, ca, cb = _estimate.conditioned_pair("homography", a, b, 4)
+            want = _estimate.fit_conditioned(a2, b2, hm._design, how, "homography",
+                                             "homography", q, ca, cb)
+            h, Ta, Tb = want
+            want = _estimate.scale_unit33(np.linalg.inv(Tb) @ h.reshape(3, 3) @ Ta)
+            np.testing.assert_array_equal(mvt.homography(a, b, how), want)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_points_spread(backend):
+    rng = np.random.default_rng(33)
+    K = load("_mv", backend)
+    p = rng.uniform(0, 640, (40, 2))
+    for q in (p, np.asfortranarray(p)):
+        assert K.points_spread(q.ravel("K"), q.flags.c_contiguous, 40)
+    line = np.column_stack([np.arange(40.0), 3.0 * np.arange(40.0) - 7])
+    nearly = line + np.array([0.0, 1e-9]) * (np.arange(40) % 2)[:, None]
+    for q in (line, nearly, np.full((40, 2), 2.0), p * 1e101):
+        assert not K.points_spread(q.ravel("K"), True, 40)
+    q = p.copy()
+    q[5, 0] = np.nan
+    assert not K.points_spread(q.ravel("K"), True, 40)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_replay_choice_is_generator_choice(backend):
+    rng = np.random.default_rng(34)
+    K = load("_mv", backend)
+    for n, k, m in ((500, 4, 40), (9, 8, 10), (37, 8, 25), (10000, 4, 64), (3, 2, 5)):
+        for pending in (0, 1):
+            gen = np.random.default_rng(int(rng.integers(1 << 30)))
+            if pending:
+                gen.integers(0, 10)  # leaves a half word
+            bg = gen.bit_generator
+            state = bg.state
+            assert int(state["has_uint32"]) == pending
+            raw = bg.random_raw(((2 * k - 1) * m - pending + 1) // 2)
+            bg.state = state
+            want = np.array([gen.choice(n, size=k, replace=False) for _ in range(m)])
+            out = np.full((m, k), -1, dtype=np.int64)
+            assert K.replay_choice(raw.view(np.uint32), int(state["uinteger"]), pending, n, k,
+                                   out)
+            np.testing.assert_array_equal(out, want)
+    # a word Lemire's method rejects (low half of w·(top + 1) below 2³² mod (top + 1)): 0
+    assert (0xFFFFFFFF - 496) % 497 > 0
+    words = np.zeros(14, dtype=np.uint32)
+    assert not K.replay_choice(words, 0, 0, 500, 4, np.empty((2, 4), dtype=np.int64))
+    words[0] = 1 << 31
+    assert not K.replay_choice(words, 0, 0, 500, 4, np.empty((2, 4), dtype=np.int64))

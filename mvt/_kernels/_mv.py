@@ -316,3 +316,109 @@ def homography_within(p, q, H, thresh, lo, hi, both, mask, counts):
             if ok:
                 count += 1
         counts[r] = count
+
+
+#pythran export homography_design(float64[:], bool, float64[:], bool, float64[:, :, :] order(C), float64[:, :] order(C), float64[:, :] order(C))  # noqa: E501
+def homography_design(a, a_rows, b, b_rows, T, q, At):
+    """:func:`fmatrix_design` for the homography: the two rows per correspondence of A h = 0
+    (``homography._design``), transposed, into ``At`` (9, 2N); ``q`` (4, N) a scratch array
+    for the conditioned coordinates."""
+    n = q.shape[1]
+    if not (_condition(a, a_rows, n, T, 0, q) and _condition(b, b_rows, n, T, 1, q)):
+        return False
+    for i in range(n):
+        xe = q[0, i]
+        ye = q[1, i]
+        xd = q[2, i]
+        yd = q[3, i]
+        c = 2 * i
+        At[0, c] = xe
+        At[1, c] = ye
+        At[2, c] = 1.0
+        At[3, c] = 0.0
+        At[4, c] = 0.0
+        At[5, c] = 0.0
+        At[6, c] = -xe * xd
+        At[7, c] = -ye * xd
+        At[8, c] = -xd
+        c += 1
+        At[0, c] = 0.0
+        At[1, c] = 0.0
+        At[2, c] = 0.0
+        At[3, c] = xe
+        At[4, c] = ye
+        At[5, c] = 1.0
+        At[6, c] = -xe * yd
+        At[7, c] = -ye * yd
+        At[8, c] = -yd
+    return True
+
+
+#pythran export points_spread(float64[:], bool, int)
+def points_spread(p, rows, n):
+    """True when the n points of flat ``p`` (as for :func:`fmatrix_design`) are finite
+    (within 1e100) and certainly not collinear (``_estimate._spread``, on the centred
+    coordinates); False leaves the decision to ``_estimate.check_pair``."""
+    for i in range(2 * n):
+        if not abs(p[i]) <= _LARGE:
+            return False
+    if rows:
+        cx = p[0]
+        cy = p[1]
+        for i in range(1, n):
+            cx += p[2 * i]
+            cy += p[2 * i + 1]
+    else:
+        cx = _pairwise(p, 0, n)
+        cy = _pairwise(p, n, n)
+    cx /= n
+    cy /= n
+    sxx = 0.0
+    sxy = 0.0
+    syy = 0.0
+    for i in range(n):
+        if rows:
+            dx = p[2 * i] - cx
+            dy = p[2 * i + 1] - cy
+        else:
+            dx = p[i] - cx
+            dy = p[n + i] - cy
+        sxx += dx * dx
+        sxy += dx * dy
+        syy += dy * dy
+    t = 1e-10 + 8.0 * n * _EPS
+    return sxx * syy - sxy * sxy > t * (sxx + syy) ** 2
+
+
+#pythran export replay_choice(uint32[:], int, int, int, int, int64[:, :] order(C))
+def replay_choice(words, held, pending, n, k, out):
+    """The samples of ``Generator.choice(n, size=k, replace=False)`` called ``len(out)``
+    times, from the 32-bit words its PCG64 would draw (``words``: the raw 64-bit outputs
+    as their low and high halves, after the half ``held`` when ``pending``): Floyd's
+    algorithm with Lemire's bounded integers, then a Fisher-Yates shuffle
+    (``_estimate._replay_few``). False when Lemire's method would reject a word (then
+    ``Generator.choice`` draws itself); n < 2**31."""
+    m = out.shape[0]
+    pos = 0
+    for j in range(m):
+        for t in range(2 * k - 1):
+            top = n - k + t if t < k else 2 * k - 1 - t
+            mult = top + 1
+            w = held if pos == 0 and pending else np.int64(words[pos - pending])
+            pos += 1
+            prod = w * mult
+            if prod & 0xFFFFFFFF < (0xFFFFFFFF - top) % mult:
+                return False
+            val = prod >> 32
+            if t < k:  # Floyd: a value drawn before is replaced by n - k + t
+                for u in range(t):
+                    if out[j, u] == val:
+                        val = n - k + t
+                        break
+                out[j, t] = val
+            else:  # Fisher-Yates: swap i and val
+                i = 2 * k - 1 - t
+                here = out[j, i]
+                out[j, i] = out[j, val]
+                out[j, val] = here
+    return True

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fmatrix_design", "homography_bases", "homography_scale_bases", "homography_within",
-           "scale_unit33"]
+__all__ = ["fmatrix_design", "homography_bases", "homography_design", "homography_scale_bases",
+           "homography_within", "points_spread", "replay_choice", "scale_unit33"]
 
 
 def _condition(p: np.ndarray, rows: bool, n: int, T: np.ndarray, k: int,
@@ -132,3 +132,63 @@ def homography_within(p: np.ndarray, q: np.ndarray, H: np.ndarray, thresh: float
         ok &= mask
     mask[:] = ok
     counts[:] = ok.sum(axis=1)
+
+
+def homography_design(a: np.ndarray, a_rows: bool, b: np.ndarray, b_rows: bool, T: np.ndarray,
+                      q: np.ndarray, At: np.ndarray) -> bool:
+    """Condition the flat point sets into ``T`` and write the homography's design matrix,
+    transposed, into ``At`` (9, 2N); ``q`` (4, N) scratch. True when both are usable."""
+    n = q.shape[1]
+    if not (_condition(a, a_rows, n, T, 0, q) and _condition(b, b_rows, n, T, 1, q)):
+        return False
+    xe, ye, xd, yd = q
+    At[:] = 0.0
+    At[0, 0::2], At[1, 0::2], At[2, 0::2] = xe, ye, 1.0
+    At[3, 1::2], At[4, 1::2], At[5, 1::2] = xe, ye, 1.0
+    nxe, nye = -xe, -ye
+    np.multiply(nxe, xd, out=At[6, 0::2])
+    np.multiply(nye, xd, out=At[7, 0::2])
+    np.negative(xd, out=At[8, 0::2])
+    np.multiply(nxe, yd, out=At[6, 1::2])
+    np.multiply(nye, yd, out=At[7, 1::2])
+    np.negative(yd, out=At[8, 1::2])
+    return True
+
+
+def points_spread(p: np.ndarray, rows: bool, n: int) -> bool:
+    """True when the n flat points are finite (within 1e100) and certainly not collinear."""
+    if not (np.abs(p) <= 1e100).all():
+        return False
+    P = p.reshape(n, 2).T if rows else p.reshape(2, n)
+    c = (np.add.accumulate(P, axis=1)[:, -1] if rows else np.add.reduce(P, axis=1)) / n
+    D = P - c[:, None]
+    sxx, sxy, syy = float(D[0] @ D[0]), float(D[0] @ D[1]), float(D[1] @ D[1])
+    t = 1e-10 + 8.0 * n * np.finfo(np.float64).eps
+    return bool(sxx * syy - sxy * sxy > t * (sxx + syy) ** 2)
+
+
+def replay_choice(words: np.ndarray, held: int, pending: int, n: int, k: int,
+                  out: np.ndarray) -> bool:
+    """The samples of ``len(out)`` calls of ``Generator.choice(n, size=k, replace=False)``
+    from the 32-bit words they draw (after ``held`` when ``pending``); False on a word that
+    Lemire's method rejects."""
+    m = out.shape[0]
+    w = np.concatenate([np.array([held] if pending else [], dtype=np.int64),
+                        words.astype(np.int64)])[:(2 * k - 1) * m].reshape(m, 2 * k - 1)
+    top = np.array([n - k + t for t in range(k)] + list(range(k - 1, 0, -1)), dtype=np.int64)
+    prod = w * (top + 1)
+    if ((prod & 0xFFFFFFFF) < (0xFFFFFFFF - top) % (top + 1)).any():
+        return False
+    val = prod >> 32
+    idx = val[:, :k].copy()
+    for t in range(1, k):  # Floyd: a value drawn before is replaced by n - k + t
+        dup = (idx[:, :t] == idx[:, t:t + 1]).any(axis=1)
+        idx[dup, t] = n - k + t
+    rows = np.arange(m)
+    for t in range(k, 2 * k - 1):  # Fisher-Yates: swap i and val
+        i, j = 2 * k - 1 - t, val[:, t]
+        here = idx[:, i].copy()
+        idx[:, i] = idx[rows, j]
+        idx[rows, j] = here
+    out[:] = idx
+    return True

@@ -4,6 +4,7 @@ Release 2 ('eig', 'svd', 'pinv', 'lsq') and RANSAC."""
 from __future__ import annotations
 
 import functools
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -67,6 +68,13 @@ def apply(T: np.ndarray, p: np.ndarray) -> np.ndarray:
 def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[np.ndarray, np.ndarray]:
     """Two (N, 2) point sets of equal length with at least ``min_rows`` points, not
     collinear."""
+    if usable(Pa) and usable(Pb) and Pa.shape[0] == Pb.shape[0] >= max(min_rows, 3):
+        # finite and certainly spread, both by one kernel pass each (else decided below)
+        K = kernel()
+        n = Pa.shape[0]
+        if K.points_spread(Pa.ravel("K"), Pa.flags.c_contiguous, n) and \
+                K.points_spread(Pb.ravel("K"), Pb.flags.c_contiguous, n):
+            return Pa, Pb
     pa = _points(Pa, func, "Pa")
     pb = _points(Pb, func, "Pb")
     if pa.shape[0] != pb.shape[0]:
@@ -489,8 +497,14 @@ def _replay_choice(bg: Any, n: int, k: int, m: int) -> np.ndarray | None:
     pending = int(state["has_uint32"])
     need = (2 * k - 1) * m
     raw = bg.random_raw((need - pending + 1) // 2)
-    replay = _replay_few if m <= _FEW else _replay_many
-    idx = replay(raw, int(state["uinteger"]), pending, n, k, m)
+    held = int(state["uinteger"])
+    if n < 2 ** 31 and sys.byteorder == "little":  # the words are the uint32 halves of raw
+        idx = np.empty((m, k), dtype=np.int64)
+        if not kernel().replay_choice(raw.view(np.uint32), held, pending, n, k, idx):
+            idx = None
+    else:
+        replay = _replay_few if m <= _FEW else _replay_many
+        idx = replay(raw, held, pending, n, k, m)
     if idx is None:
         bg.state = state
         return None

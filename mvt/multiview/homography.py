@@ -22,6 +22,8 @@ from ._estimate import (
     ransac_args,
     scale_unit33,
     scale_unit33_batch,
+    solve,
+    usable,
 )
 
 __all__ = ["RansacResult", "homography", "homtrans", "invhomog", "check_matrix33"]
@@ -72,8 +74,28 @@ def _fit(pa: np.ndarray, pb: np.ndarray, how: str, q: np.ndarray | None = None,
             raise ValueError("homography: the points do not determine a unique homography "
                              "(degenerate configuration, e.g. three of four on one line)")
         return H[0]
+    if q is None:  # conditioning and design matrix by one kernel call, when it can
+        fast = _fit_usable(pa, pb, how)
+        if fast is not None:
+            return fast
     h, Ta, Tb = fit_conditioned(pa, pb, _design, how, "homography", "homography", q, ca, cb)
     return scale_unit33(inv(Tb) @ h.reshape(3, 3) @ Ta)
+
+
+def _fit_usable(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray | None:
+    """:func:`_fit` of two contiguous (N, 2) float64 point sets, N > 4, finite and certainly
+    not collinear, by one kernel call for the conditioning and the design matrix (the bits
+    of :func:`_estimate.condition` and :func:`_design`: tested); None for any other input."""
+    n = pa.shape[0]
+    if not (usable(pa) and usable(pb)) or pb.shape[0] != n or n <= 4:
+        return None
+    T = np.empty((2, 3, 3))
+    At = np.empty((9, 2 * n))
+    if not kernel().homography_design(pa.ravel("K"), pa.flags.c_contiguous, pb.ravel("K"),
+                                      pb.flags.c_contiguous, T, np.empty((4, n)), At):
+        return None
+    h = solve(At.T, how, "homography", "homography")
+    return scale_unit33(inv(T[1]) @ h.reshape(3, 3) @ T[0])
 
 
 def _fit_batch(pa: np.ndarray, pb: np.ndarray, how: str) -> tuple[np.ndarray, np.ndarray]:
@@ -228,8 +250,11 @@ def homography(
     """
     how = check_how(how, "homography")
     if how != "ransac":
-        pa, pb, q, ca, cb = conditioned_pair("homography", Pa, Pb, 4)
-        return _fit(pa, pb, how, q, ca, cb)
+        H = _fit_usable(Pa, Pb, how)
+        if H is None:
+            pa, pb, q, ca, cb = conditioned_pair("homography", Pa, Pb, 4)
+            H = _fit(pa, pb, how, q, ca, cb)
+        return H
     n_iter, th, how2 = ransac_args("homography", iter, thresh, how2)
     pa, pb = check_pair("homography", Pa, Pb, 4)
 
