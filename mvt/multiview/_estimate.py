@@ -4,6 +4,7 @@ Release 2 ('eig', 'svd', 'pinv', 'lsq') and RANSAC."""
 from __future__ import annotations
 
 import functools
+import math
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -325,8 +326,10 @@ def fit_conditioned(pa: np.ndarray, pb: np.ndarray, design: Callable[[np.ndarray
 def scale_unit33(M: np.ndarray) -> np.ndarray:
     """Scale a 3x3 matrix so that ``M[2, 2] == 1``, or to unit Frobenius norm when that element
     is (nearly) 0, with a non-negative largest element."""
-    if abs(M[2, 2]) > 1e-10 * np.abs(M).max():
-        return M / M[2, 2]
+    flat = M.ravel().tolist()  # Python floats: a fifth of the time of the NumPy calls
+    # the test of np.abs(M).max(), which is NaN (and the test False) where an element is
+    if abs(flat[8]) > 1e-10 * max(map(abs, flat)) and not math.isnan(sum(flat)):
+        return M / flat[8]
     M = M / np.linalg.norm(M)
     return M if M.flat[np.argmax(np.abs(M))] > 0 else -M
 
