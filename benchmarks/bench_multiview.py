@@ -1,8 +1,9 @@
 """Two-view geometry beside single-threaded OpenCV: homography and fundamental-matrix estimation
 (linear and RANSAC) and homtrans. mvt solves each fit on the 9x9 triangular factor of its design
-matrix (NumPy/LAPACK; fmatrix 'eig' on the 9x9 normal matrix); RANSAC fits its 4-point
-hypotheses in closed form and scores them in blocks of up to 64 (stacked NumPy calls, the same
-samples and results as one at a time), homtrans is a kernel.
+matrix (NumPy/LAPACK; fmatrix 'eig' on the 9x9 normal matrix), the conditioning and the design
+matrix built by one kernel call (_mv); RANSAC fits its 4-point hypotheses in closed form and
+scores them in blocks of up to 64 (kernel calls around stacked LAPACK calls, the same samples
+and results as one at a time), homtrans is a kernel.
 Like for like, OpenCV does more: findHomography refines the linear fit by Levenberg-Marquardt on
 the transfer error (method 0 and RANSAC), which mvt's homography does not; fmatrix computes the
 largest epipolar distance for its log message only when INFO logging is on."""

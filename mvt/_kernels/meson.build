@@ -93,8 +93,9 @@ py.install_sources(['_canny_np.py', '_colour_np.py', '_harris_np.py', '_hough_np
                     '_mono_np.py', '_morph_np.py', '_pnm_np.py', '_rank_np.py', '_rect_np.py',
                     '_regions_np.py', '_sepconv_np.py', '_sobel_np.py'],
                    subdir: 'mvt/_kernels')
-# issue 27 (engineer mv): _mv, fmatrix's conditioning and design matrix in one call (5.5 s of
-# CPU and 0.34 GB by hand; baseline build only, its loops are sums in NumPy's order)
+# issue 27 (engineer mv): _mv, the conditioning and design matrices of fmatrix and homography,
+# homography RANSAC's per-block steps and sample replay (15.3 s of CPU and 0.35 GB, ninja -j1;
+# baseline build only: its loops are sums in NumPy's order and call overhead)
 py.install_sources(['_mv_np.py'], subdir: 'mvt/_kernels')
 foreach k : kernels
   fs.copyfile(k + '.py', k + '_py.py', install: true,
