@@ -632,6 +632,7 @@ def ransac(
     rng: Any,
     fit_batch: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     inliers_batch: Callable[[np.ndarray], np.ndarray],
+    inliers_of: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Generic RANSAC. ``fit(idx)`` returns a model (or None for a degenerate sample);
     ``errors(model)`` returns an (N, 2) array of the two per-correspondence distances (both must
@@ -647,8 +648,14 @@ def ransac(
     The hypotheses of a block are then taken in order, with the stopping rule after each, so
     the samples tried, the model kept and the iteration RANSAC stops at are those of one sample
     at a time. A block is never longer than the iterations still allowed, and a generator passed
-    in is left where one sample at a time leaves it.
+    in is left where one sample at a time leaves it. ``inliers_of(model)``, when given, is the
+    mask ``np.all(errors(model) <= thresh, axis=1)`` of the refits on the consensus set, decided
+    the same way in less time.
     """
+    if inliers_of is None:
+        def inliers_of(model: np.ndarray) -> np.ndarray:
+            return np.all(errors(model) <= thresh, axis=1)
+
     try:
         gen = np.random.default_rng(rng)
     except (TypeError, ValueError) as exc:
@@ -724,7 +731,7 @@ def ransac(
         model = fit(np.flatnonzero(inliers))
         if model is None:
             break
-        new = np.all(errors(model) <= thresh, axis=1)
+        new = inliers_of(model)
         if new.sum() < sample_size or np.array_equal(new, inliers):
             # the final fit below would be this one again, on the same set
             return model, new
@@ -732,7 +739,7 @@ def ransac(
     model = fit(np.flatnonzero(inliers))
     if model is None:
         raise ValueError(f"{func}: RANSAC's consensus set is degenerate")
-    return model, np.all(errors(model) <= thresh, axis=1)
+    return model, inliers_of(model)
 
 
 # Largest number of RANSAC hypotheses fitted and scored at once.

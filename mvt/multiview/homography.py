@@ -305,7 +305,7 @@ def homography(
         return mask
 
     H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng, fit_batch,
-                        inliers_batch)
+                        inliers_batch, lambda H: inliers_batch(H[None])[0])
     return RansacResult(H, inliers)
 
 
