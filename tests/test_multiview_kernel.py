@@ -273,6 +273,10 @@ def test_replay_choice_is_generator_choice(backend):
             assert K.replay_choice(raw.view(np.uint32), int(state["uinteger"]), pending, n, k,
                                    out)
             np.testing.assert_array_equal(out, want)
+            # the Python-int and NumPy replays (n >= 2**31, big-endian) give the same samples
+            for replay in (_estimate._replay_few, _estimate._replay_many):
+                got = replay(raw, int(state["uinteger"]), pending, n, k, m)
+                np.testing.assert_array_equal(got, want)
     # a word Lemire's method rejects (low half of w·(top + 1) below 2³² mod (top + 1)): 0
     assert (0xFFFFFFFF - 496) % 497 > 0
     words = np.zeros(14, dtype=np.uint32)
