@@ -283,6 +283,41 @@ def test_imatch_fft_of_every_shape_agrees_with_direct(th, ny, nx):
     np.testing.assert_allclose(got, direct, atol=1e-11)
 
 
+@pytest.mark.parametrize("th,ny,nx", [(31, 65, 65), (31, 81, 81), (41, 121, 121), (1, 600, 1),
+                                       (41, 1, 300), (11, 200, 2), (61, 40, 50)])
+def test_imatch_fft_binding_and_public_scipy_fft_identical(th, ny, nx):
+    # the FFT path calls scipy's private pocketfft binding where it is found (see
+    # _pocketfft_binding) and scipy.fft's public functions otherwise: the same bits
+    from mvt.matching.similarity import _correlations_fft, _pocketfft_binding
+
+    pp = _pocketfft_binding()
+    assert pp is not None  # this scipy has it: imatch's FFT path takes ~45 us less per call
+    rng = np.random.default_rng(th * ny + nx)
+    region = np.ascontiguousarray(rng.random((th + ny - 1, th + nx - 1)) * 255)
+    t = rng.random((th, th)) * 100
+    t -= t.mean()
+    binding, public = _correlations_fft(t, region, pp), _correlations_fft(t, region)
+    assert binding.shape == public.shape and np.array_equal(binding, public)
+    # and they are the correlations: the valid columns against the direct sums
+    got = binding[:, th - 1:th - 1 + nx]
+    i, j = rng.integers(0, ny, 5), rng.integers(0, nx, 5)
+    want = [np.sum(t * region[a:a + th, b:b + th]) for a, b in zip(i, j, strict=True)]
+    np.testing.assert_allclose(got[i, j], want, rtol=1e-10, atol=1e-8 * np.abs(t).sum())
+
+
+def test_imatch_without_the_binding_gives_the_same_scores(monkeypatch):
+    from mvt.matching import similarity
+
+    rng = np.random.default_rng(5)
+    im = rng.random((200, 200)) * 255
+    shifted = np.roll(im, (3, -4), axis=(0, 1))
+    with_binding = mvt.imatch(im, shifted, 100, 100, 15, 32)
+    monkeypatch.setattr(similarity, "_POCKETFFT", None)  # as where it is missing
+    without = mvt.imatch(im, shifted, 100, 100, 15, 32)
+    assert np.array_equal(with_binding.s, without.s)
+    assert with_binding.xm.tolist() == without.xm.tolist() == [-4, 3, pytest.approx(1, abs=1e-9)]
+
+
 def test_zncc_normalise_clips_to_the_unit_interval(backend):
     # rounding can carry a score just past +-1; the kernel clips, on every backend
     k = load("_match", backend)

@@ -140,36 +140,81 @@ def _direct_is_quicker(ny: int, region_width: int, tsize: int) -> bool:
     return ny * region_width * tsize <= _DIRECT_MAX
 
 
-def _correlations_fft(t: np.ndarray, region: np.ndarray) -> np.ndarray:
+def _pocketfft_binding() -> Any:
+    """scipy's own binding of pocketfft, or None if it is missing or differs from what
+    :func:`_correlations_fft` expects (then scipy.fft's public functions are used).
+
+    The binding is private (``scipy.fft._pocketfft.pypocketfft``; the same ``c2c``, ``r2c``,
+    ``c2r`` since scipy 1.4), so it is taken only once it has given the public functions'
+    bits on a small case. Each public call costs ~5 us of argument handling (uarray dispatch,
+    the checks and normalisation of dtype, shape and norm) and allocates its result; at
+    w2=15, search=32 the four transforms are ~85 us of work, and with the binding writing into
+    arrays made once the correlations took 104 instead of 148 us, the same bits.
+    """
+    global _POCKETFFT
+    if _POCKETFFT is False:
+        _POCKETFFT = None
+        try:
+            from scipy.fft._pocketfft import pypocketfft as pp
+
+            rng = np.random.default_rng(0)
+            t = rng.random((3, 4))
+            region = rng.random((9, 11))
+            if np.array_equal(_correlations_fft(t, region, pp), _correlations_fft(t, region)):
+                _POCKETFFT = pp
+        except Exception:  # noqa: BLE001 -- any failure of a private API: the public path
+            _POCKETFFT = None
+    return _POCKETFFT
+
+
+_POCKETFFT: Any = False  # not looked for yet
+
+
+def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.ndarray:
     """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT
     (``num`` is ``(ny, n1)``, ``n1 >= rw`` the transform length: columns outside
-    ``tw - 1 .. rw - 1`` are not correlations)."""
+    ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding (see
+    :func:`_pocketfft_binding`), else scipy.fft's public functions, which give the same bits."""
     from scipy import fft
 
     th, tw = t.shape
     rh, rw = region.shape
+    # a circular correlation as long as the region (not region + template - 1): every valid
+    # offset's sum stays inside it without wrapping
     n0, n1 = fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)
     # Circular correlation of the zero-padded region with the reversed template. The rows of
     # both are transformed in one call (padded here: scipy's own padding costs more) and laid
     # out as one array: the region's n0 rows (it sits at their end, shifted down by d, which
     # shifts the result by d) and then the template's n0, its zero rows never transformed.
-    # Then the columns of each, and of the product only the valid rows are transformed back.
-    # Each temporary is freed once used, so that few are alive at once: in a process that has
-    # freed no larger block, glibc hands the top of the heap back after each call and faults
-    # it in again on the next (w2=20, s=60: 449 page faults per call before, 162 now).
+    # Then the columns of both in one call, and of the product only the valid rows are
+    # transformed back. Each temporary is freed once used, so that few are alive at once: in a
+    # process that has freed no larger block, glibc hands the top of the heap back after each
+    # call and faults it in again on the next (w2=20, s=60: 449 page faults per call before,
+    # 162 then; the binding writes into spec itself).
     rows = np.zeros((rh + th, n1))
     rows[:rh, :rw] = region
     rows[rh:, :tw] = t[::-1, ::-1]
-    rowspec = fft.rfft(rows, axis=1)
-    del rows
     d = n0 - rh
-    spec = np.empty((2 * n0, rowspec.shape[1]), rowspec.dtype)
-    spec[:d] = 0
-    spec[d:n0 + th] = rowspec
-    spec[n0 + th:] = 0
-    del rowspec
-    prod = fft.fft(spec[:n0], axis=0, overwrite_x=True)
-    prod *= fft.fft(spec[n0:], axis=0, overwrite_x=True)
+    m = n1 // 2 + 1
+    spec = np.empty((2, n0, m), np.complex128)
+    spec[0, :d] = 0
+    spec[1, th:] = 0
+    if pp is not None:
+        # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
+        pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec.reshape(2 * n0, m)[d:n0 + th],
+               nthreads=1)
+        del rows
+        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=spec, nthreads=1)
+        prod = spec[0]
+        prod *= spec[1]
+        pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
+        return pp.c2r(prod[d + th - 1:], axes=(1,), lastsize=n1, forward=False, inorm=2,
+                      nthreads=1)
+    spec.reshape(2 * n0, m)[d:n0 + th] = fft.rfft(rows, axis=1)
+    del rows
+    spec = fft.fft(spec, axis=1, overwrite_x=True)
+    prod = spec[0]
+    prod *= spec[1]
     return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
 
 
@@ -178,7 +223,8 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
     correlations computed by FFT; the kernel normalises them."""
     th, tw = t.shape
-    kern.zncc_normalise(_correlations_fft(t, region), np.int64(tw - 1), tss, region,
+    kern.zncc_normalise(_correlations_fft(t, region, _pocketfft_binding()), np.int64(tw - 1),
+                        tss, region,
                         np.int64(th), np.int64(tw), out)
 
 
