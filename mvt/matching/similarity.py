@@ -142,7 +142,7 @@ def _direct_is_quicker(ny: int, region_width: int, tsize: int) -> bool:
 
 def _pocketfft_binding() -> Any:
     """scipy's own binding of pocketfft, or None if it is missing or differs from what
-    :func:`_correlations_fft` expects (then scipy.fft's public functions are used).
+    :func:`_correlate_rows` expects (then scipy.fft's public functions are used).
 
     The binding is private (``scipy.fft._pocketfft.pypocketfft``; the same ``c2c``, ``r2c``,
     ``c2r`` since scipy 1.4), so it is taken only once it has given the public functions'
@@ -168,32 +168,49 @@ def _pocketfft_binding() -> Any:
 
 
 _POCKETFFT: Any = False  # not looked for yet
+_FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
 
 
-def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.ndarray:
-    """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT
-    (``num`` is ``(ny, n1)``, ``n1 >= rw`` the transform length: columns outside
-    ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding (see
-    :func:`_pocketfft_binding`), else scipy.fft's public functions, which give the same bits."""
-    from scipy import fft
+def _fft_rows(src: np.ndarray, th: int) -> tuple[np.ndarray, int]:
+    """The rows the FFT path transforms, and the transform length down the columns ``n0``.
 
-    th, tw = t.shape
-    rh, rw = region.shape
-    # a circular correlation as long as the region (not region + template - 1): every valid
-    # offset's sum stays inside it without wrapping
-    n0, n1 = fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)
+    ``rows`` is ``(rh + th, n1)`` float64 zeros with the region ``src`` (``(rh, rw)``, any real
+    dtype, converted here) in its top left; the caller puts the reversed template into
+    ``rows[rh:, :tw]``. ``rows[:rh]`` (C-contiguous, zero beyond column ``rw``) is also the
+    region the normalisation reads: it makes the same column and running sums up to column
+    ``rw``, so one float64 copy of the region serves both.
+    """
+    rh, rw = src.shape
+    n = _FFT_LENGTHS.get((rh, rw))
+    if n is None:   # next_fast_len costs ~1.4 us a call
+        from scipy import fft
+
+        if len(_FFT_LENGTHS) > 1024:
+            _FFT_LENGTHS.clear()
+        # a circular correlation as long as the region (not region + template - 1): every
+        # valid offset's sum stays inside it without wrapping
+        n = _FFT_LENGTHS[rh, rw] = (fft.next_fast_len(rh, real=True),
+                                    fft.next_fast_len(rw, real=True))
+    rows = np.zeros((rh + th, n[1]))
+    rows[:rh, :rw] = src
+    return rows, n[0]
+
+
+def _correlate_rows(rows: np.ndarray, th: int, n0: int, pp: Any = None) -> np.ndarray:
+    """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT, from
+    :func:`_fft_rows` with the reversed template in (``num`` is ``(ny, n1)``; columns
+    outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding
+    (see :func:`_pocketfft_binding`), else scipy.fft's public functions, which give the same
+    bits."""
+    rh, n1 = rows.shape[0] - th, rows.shape[1]
     # Circular correlation of the zero-padded region with the reversed template. The rows of
-    # both are transformed in one call (padded here: scipy's own padding costs more) and laid
-    # out as one array: the region's n0 rows (it sits at their end, shifted down by d, which
-    # shifts the result by d) and then the template's n0, its zero rows never transformed.
-    # Then the columns of both in one call, and of the product only the valid rows are
-    # transformed back. Each temporary is freed once used, so that few are alive at once: in a
-    # process that has freed no larger block, glibc hands the top of the heap back after each
-    # call and faults it in again on the next (w2=20, s=60: 449 page faults per call before,
-    # 162 then; the binding writes into spec itself).
-    rows = np.zeros((rh + th, n1))
-    rows[:rh, :rw] = region
-    rows[rh:, :tw] = t[::-1, ::-1]
+    # both are transformed in one call (padded by _fft_rows: scipy's own padding costs more)
+    # and laid out as one array: the region's n0 rows (it sits at their end, shifted down by
+    # d, which shifts the result by d) and then the template's n0, its zero rows never
+    # transformed. Then the columns of both in one call, and of the product only the valid
+    # rows are transformed back. Few temporaries are alive at once: in a process that has
+    # freed no larger block, glibc hands the top of the heap back after each call and faults
+    # it in again on the next (w2=20, s=60: 449 page faults per call before, 162 then).
     d = n0 - rh
     m = n1 // 2 + 1
     spec = np.empty((2, n0, m), np.complex128)
@@ -203,19 +220,27 @@ def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.n
         # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
         pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec.reshape(2 * n0, m)[d:n0 + th],
                nthreads=1)
-        del rows
         pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=spec, nthreads=1)
         prod = spec[0]
         prod *= spec[1]
         pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
         return pp.c2r(prod[d + th - 1:], axes=(1,), lastsize=n1, forward=False, inorm=2,
                       nthreads=1)
+    from scipy import fft
+
     spec.reshape(2 * n0, m)[d:n0 + th] = fft.rfft(rows, axis=1)
-    del rows
     spec = fft.fft(spec, axis=1, overwrite_x=True)
     prod = spec[0]
     prod *= spec[1]
     return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
+
+
+def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.ndarray:
+    """:func:`_correlate_rows` of the zero-mean template ``t`` over ``region``."""
+    th, tw = t.shape
+    rows, n0 = _fft_rows(region, th)
+    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
+    return _correlate_rows(rows, th, n0, pp)
 
 
 def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
@@ -223,9 +248,10 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
     correlations computed by FFT; the kernel normalises them."""
     th, tw = t.shape
-    kern.zncc_normalise(_correlations_fft(t, region, _pocketfft_binding()), np.int64(tw - 1),
-                        tss, region,
-                        np.int64(th), np.int64(tw), out)
+    rows, n0 = _fft_rows(region, th)
+    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
+    kern.zncc_normalise(_correlate_rows(rows, th, n0, _pocketfft_binding()), tw - 1, tss,
+                        rows[:region.shape[0]], th, tw, out)
 
 
 class MatchResult(NamedTuple):
@@ -305,9 +331,10 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
 
     a = check_image(im1, "imatch", "im1", ndim=(2,))
     b = check_image(im2, "imatch", "im2", ndim=(2,))
-    x = check_int(x, "imatch", "x")
-    y = check_int(y, "imatch", "y")
-    w2 = check_int(w2, "imatch", "w2", min=0)
+    # check_int's own first test, here (~0.5 us each of a call of 40-250 us)
+    x = x if type(x) is int else check_int(x, "imatch", "x")
+    y = y if type(y) is int else check_int(y, "imatch", "y")
+    w2 = w2 if type(w2) is int and w2 >= 0 else check_int(w2, "imatch", "w2", min=0)
     xmin, xmax, ymin, ymax = _search(search)
     if not (w2 <= x < a.shape[1] - w2 and w2 <= y < a.shape[0] - w2):
         raise ValueError(f"imatch: the template window (half-width {w2}) at (x, y) = ({x}, {y}) "
@@ -317,27 +344,38 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if r0 < 0 or c0 < 0 or r1 >= b.shape[0] or c1 >= b.shape[1]:
         raise ValueError(f"imatch: the searched windows cover rows {r0}..{r1} and columns "
                          f"{c0}..{c1}, outside im2 of shape {b.shape}; reduce 'search' or 'w2'")
+    th = tw = 2 * w2 + 1
+    ny, nx = ymax - ymin + 1, xmax - xmin + 1
     traw = a[y - w2:y + w2 + 1, x - w2:x + w2 + 1].astype(np.float64).ravel()
-    region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
+    direct = _direct_is_quicker(ny, c1 - c0 + 1, traw.size)
+    if direct:
+        region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
+    else:   # the FFT's padded rows hold the one float64 copy of the region
+        rows, n0 = _fft_rows(b[r0:r1 + 1, c0:c1 + 1], th)
+        region = rows[:r1 - r0 + 1]
     if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
             np.isfinite(traw).all() and np.isfinite(region).all()):
         raise ValueError("imatch: the template or the search region contains NaN or infinite "
                          "values")
-    tv = traw - traw.sum() / traw.size
+    # np.add.reduce is what traw.sum() calls, without its Python wrapper (3 us of 8, run
+    # between other calls)
+    tv = traw - np.add.reduce(traw) / traw.size
     tss = float(np.vdot(tv, tv))
     if tss <= 1e-12 * float(np.vdot(traw, traw)):
         tss = 0.0  # a constant template: no ZNCC anywhere
-    t = tv.reshape(2 * w2 + 1, 2 * w2 + 1)
-    ny, nx = ymax - ymin + 1, xmax - xmin + 1
+    t = tv.reshape(th, tw)
     kern = load("_match")
     s = np.empty((ny, nx))
-    if _direct_is_quicker(ny, region.shape[1], t.size):
+    if direct:
         kern.zncc_search(t, tss, region, s)
     else:
-        _zncc_search_fft(kern, t, tss, region, s)
+        rows[region.shape[0]:, :tw] = t[::-1, ::-1]
+        kern.zncc_normalise(_correlate_rows(rows, th, n0, _pocketfft_binding()), tw - 1, tss,
+                            region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
-    # costs 1.2 us of a 43 us call at w2=7, search=7)
+    # costs 1.2 us of a 43 us call at w2=7, search=7; the column maxima's argmax and then the
+    # column's took 5.5 against 3.7 us at 65x65)
     k = int(s.T.argmax())
     j, i = divmod(k, ny)
-    xm = np.array([xmin + j, ymin + i, s[i, j]], dtype=np.float64)
+    xm = np.array((float(xmin + j), float(ymin + i), s[i, j]))
     return MatchResult(xm, s)
