@@ -130,12 +130,14 @@ def isimilarity(im1: Any, im2: Any, c1: Any, c2: Any, w: int) -> float:
 
 
 # Up to this many multiply-adds (rows of offsets x region width x template pixels: the
-# direct kernel sweeps whole rows) the direct sum is quicker; beyond it the correlation is
-# done with FFTs, O(region log region) instead. Measured (one thread, AVX2 build, 48 sizes
-# w2 = 3..15, search 4..28): the two cost the same at 0.46-0.53 M (w2=11 s=10: 40.1 against
-# 40.7 us; w2=13 s=8: 41.4 against 40.3), and at 0.77 M the FFT took 44 us, the sums 64. It was
-# 3 << 18 until the FFT path lost ~60 us of call overhead (issue 27).
-_DIRECT_MAX = 1 << 19
+# direct kernel sweeps whole rows) the direct sum is used; beyond it the correlation is done
+# with FFTs, O(region log region) instead. Chosen where the two cost the same (0.7-0.8 M)
+# before the FFT path lost ~60 us of call overhead (issue 27); measured after (one thread,
+# AVX2 build, 48 sizes w2 = 3..15, search 4..28) they cost the same at 0.46-0.53 M, and at
+# 0.77 M the FFT takes 44 us, the sums 64 (w2=15, s=8). Not moved: the calls in between would
+# get the FFT's scores, up to 2.2e-12 from the direct ones (300 random cases, the same best
+# offsets; against long-double ZNCC as accurate: max error 2.22e-12 direct, 2.23e-12 FFT).
+_DIRECT_MAX = 3 << 18
 
 
 def _direct_is_quicker(ny: int, region_width: int, tsize: int) -> bool:
