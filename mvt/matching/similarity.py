@@ -15,6 +15,7 @@ Machine Vision Toolbox Release 2 manual: zncc, isimilarity, imatch.
 
 from __future__ import annotations
 
+import threading
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -174,51 +175,68 @@ def _pocketfft_binding() -> Any:
 
 _POCKETFFT: Any = False  # not looked for yet
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
+# The FFT path's three arrays, kept per thread for the next call of the same layout: imatch is
+# called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
+# every call were paged in again at every call in some processes (glibc returns the top of
+# the heap to the system): w2=20, s=60 took 1026 us in the pytest-benchmark process, 450 us
+# with its arrays kept. At most this many bytes are kept per thread.
+_KEEP = threading.local()
+_KEEP_MAX = 1 << 24
 
 
-def _fft_rows(src: np.ndarray, th: int) -> tuple[np.ndarray, int]:
-    """The rows the FFT path transforms, and the transform length down the columns ``n0``.
+def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The arrays of :func:`_correlate_rows` for a ``th x tw`` template over the region ``src``
+    (``(rh, rw)``, any real dtype): ``rows``, ``spec`` and ``num``.
 
-    ``rows`` is ``(rh + th, n1)`` float64 zeros with the region ``src`` (``(rh, rw)``, any real
-    dtype, converted here) in its top left; the caller puts the reversed template into
-    ``rows[rh:, :tw]``. ``rows[:rh]`` (C-contiguous, zero beyond column ``rw``) is also the
-    region the normalisation reads: it makes the same column and running sums up to column
-    ``rw``, so one float64 copy of the region serves both.
+    ``rows`` is ``(rh + th, n1)`` float64, zero but for the region, converted here into its top
+    left; the caller puts the reversed template into ``rows[rh:, :tw]``. ``rows[:rh]``
+    (C-contiguous, zero beyond column ``rw``) is also the region the normalisation reads: it
+    makes the same column and running sums up to column ``rw``, so one float64 copy of the
+    region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) and ``num`` (``(rh - th +
+    1, n1)``) are only written into. The arrays of the thread's previous call are reused when
+    the layout is the same: each call writes the same parts of ``rows``, so its zeros stay.
     """
     rh, rw = src.shape
-    n = _FFT_LENGTHS.get((rh, rw))
-    if n is None:   # next_fast_len costs ~1.4 us a call
-        from scipy import fft
+    key = (rh, rw, th, tw)
+    kept = getattr(_KEEP, "arrays", None)
+    if kept is not None and kept[0] == key:
+        rows, spec, num = kept[1]
+    else:
+        n = _FFT_LENGTHS.get((rh, rw))
+        if n is None:   # next_fast_len costs ~1.4 us a call
+            from scipy import fft
 
-        if len(_FFT_LENGTHS) > 1024:
-            _FFT_LENGTHS.clear()
-        # a circular correlation as long as the region (not region + template - 1): every
-        # valid offset's sum stays inside it without wrapping
-        n = _FFT_LENGTHS[rh, rw] = (fft.next_fast_len(rh, real=True),
-                                    fft.next_fast_len(rw, real=True))
-    rows = np.zeros((rh + th, n[1]))
+            if len(_FFT_LENGTHS) > 1024:
+                _FFT_LENGTHS.clear()
+            # a circular correlation as long as the region (not region + template - 1): every
+            # valid offset's sum stays inside it without wrapping
+            n = _FFT_LENGTHS[rh, rw] = (fft.next_fast_len(rh, real=True),
+                                        fft.next_fast_len(rw, real=True))
+        rows = np.zeros((rh + th, n[1]))
+        spec = np.empty((2, n[0], n[1] // 2 + 1), np.complex128)
+        num = np.empty((rh - th + 1, n[1]))
+        if rows.nbytes + spec.nbytes + num.nbytes <= _KEEP_MAX:
+            _KEEP.arrays = (key, (rows, spec, num))
     rows[:rh, :rw] = src
-    return rows, n[0]
+    return rows, spec, num
 
 
-def _correlate_rows(rows: np.ndarray, th: int, n0: int, pp: Any = None) -> np.ndarray:
-    """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT, from
-    :func:`_fft_rows` with the reversed template in (``num`` is ``(ny, n1)``; columns
-    outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding
-    (see :func:`_pocketfft_binding`), else scipy.fft's public functions, which give the same
-    bits."""
-    rh, n1 = rows.shape[0] - th, rows.shape[1]
+def _correlate_rows(rows: np.ndarray, spec: np.ndarray, num: np.ndarray, th: int,
+                    pp: Any = None) -> np.ndarray:
+    """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT, with
+    the arrays of :func:`_fft_buffers`, the reversed template in ``rows`` (columns of ``num``
+    outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding (see
+    :func:`_pocketfft_binding`), which writes into ``num``; else scipy.fft's public functions,
+    which give the same bits in a new array."""
+    rh, n0, m = rows.shape[0] - th, spec.shape[1], spec.shape[2]
+    n1 = rows.shape[1]
     # Circular correlation of the zero-padded region with the reversed template. The rows of
-    # both are transformed in one call (padded by _fft_rows: scipy's own padding costs more)
-    # and laid out as one array: the region's n0 rows (it sits at their end, shifted down by
-    # d, which shifts the result by d) and then the template's n0, its zero rows never
+    # both are transformed in one call (padded by _fft_buffers: scipy's own padding costs
+    # more) and laid out as one array: the region's n0 rows (it sits at their end, shifted
+    # down by d, which shifts the result by d) and then the template's n0, its zero rows never
     # transformed. Then the columns of both in one call, and of the product only the valid
-    # rows are transformed back. Few temporaries are alive at once: in a process that has
-    # freed no larger block, glibc hands the top of the heap back after each call and faults
-    # it in again on the next (w2=20, s=60: 449 page faults per call before, 162 then).
+    # rows are transformed back.
     d = n0 - rh
-    m = n1 // 2 + 1
-    spec = np.empty((2, n0, m), np.complex128)
     spec[0, :d] = 0
     spec[1, th:] = 0
     if pp is not None:
@@ -230,22 +248,23 @@ def _correlate_rows(rows: np.ndarray, th: int, n0: int, pp: Any = None) -> np.nd
         prod *= spec[1]
         pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
         return pp.c2r(prod[d + th - 1:], axes=(1,), lastsize=n1, forward=False, inorm=2,
-                      nthreads=1)
+                      out=num, nthreads=1)
     from scipy import fft
 
     spec.reshape(2 * n0, m)[d:n0 + th] = fft.rfft(rows, axis=1)
-    spec = fft.fft(spec, axis=1, overwrite_x=True)
+    spec = fft.fft(spec, axis=1)
     prod = spec[0]
     prod *= spec[1]
     return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
 
 
 def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.ndarray:
-    """:func:`_correlate_rows` of the zero-mean template ``t`` over ``region``."""
+    """:func:`_correlate_rows` of the zero-mean template ``t`` over ``region``, in a new
+    array."""
     th, tw = t.shape
-    rows, n0 = _fft_rows(region, th)
+    rows, spec, num = _fft_buffers(region, th, tw)
     rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    return _correlate_rows(rows, th, n0, pp)
+    return _correlate_rows(rows, spec, num, th, pp).copy()
 
 
 def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
@@ -253,9 +272,9 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
     correlations computed by FFT; the kernel normalises them."""
     th, tw = t.shape
-    rows, n0 = _fft_rows(region, th)
+    rows, spec, num = _fft_buffers(region, th, tw)
     rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    kern.zncc_normalise(_correlate_rows(rows, th, n0, _pocketfft_binding()), tw - 1, tss,
+    kern.zncc_normalise(_correlate_rows(rows, spec, num, th, _pocketfft_binding()), tw - 1, tss,
                         rows[:region.shape[0]], th, tw, out)
 
 
@@ -356,7 +375,7 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if direct:
         region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
     else:   # the FFT's padded rows hold the one float64 copy of the region
-        rows, n0 = _fft_rows(b[r0:r1 + 1, c0:c1 + 1], th)
+        rows, spec, num = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
         region = rows[:r1 - r0 + 1]
     if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
             np.isfinite(traw).all() and np.isfinite(region).all()):
@@ -375,8 +394,8 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
         kern.zncc_search(t, tss, region, s)
     else:
         rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-        kern.zncc_normalise(_correlate_rows(rows, th, n0, _pocketfft_binding()), tw - 1, tss,
-                            region, th, tw, s)
+        kern.zncc_normalise(_correlate_rows(rows, spec, num, th, _pocketfft_binding()), tw - 1,
+                            tss, region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
     # costs 1.2 us of a 43 us call at w2=7, search=7; the column maxima's argmax and then the
     # column's took 5.5 against 3.7 us at 65x65)
