@@ -184,23 +184,24 @@ _KEEP = threading.local()
 _KEEP_MAX = 1 << 24
 
 
-def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
     """The arrays of :func:`_correlate_rows` for a ``th x tw`` template over the region ``src``
-    (``(rh, rw)``, any real dtype): ``rows``, ``spec`` and ``num``.
+    (``(rh, rw)``, any real dtype): ``rows``, ``spec``, ``work`` and ``num``.
 
     ``rows`` is ``(rh + th, n1)`` float64, zero but for the region, converted here into its top
     left; the caller puts the reversed template into ``rows[rh:, :tw]``. ``rows[:rh]``
     (C-contiguous, zero beyond column ``rw``) is also the region the normalisation reads: it
     makes the same column and running sums up to column ``rw``, so one float64 copy of the
-    region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) and ``num`` (``(rh - th +
-    1, n1)``) are only written into. The arrays of the thread's previous call are reused when
-    the layout is the same: each call writes the same parts of ``rows``, so its zeros stay.
+    region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) is zero but for the rows
+    the row transforms write; ``work`` (the same shape) and ``num`` (``(rh - th + 1, n1)``) are
+    only written into. The arrays of the thread's previous call are reused when the layout is
+    the same: each call writes the same parts of ``rows`` and ``spec``, so their zeros stay.
     """
     rh, rw = src.shape
     key = (rh, rw, th, tw)
     kept = getattr(_KEEP, "arrays", None)
     if kept is not None and kept[0] == key:
-        rows, spec, num = kept[1]
+        rows, spec, work, num = kept[1]
     else:
         n = _FFT_LENGTHS.get((rh, rw))
         if n is None:   # next_fast_len costs ~1.4 us a call
@@ -213,16 +214,17 @@ def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, np.ndar
             n = _FFT_LENGTHS[rh, rw] = (fft.next_fast_len(rh, real=True),
                                         fft.next_fast_len(rw, real=True))
         rows = np.zeros((rh + th, n[1]))
-        spec = np.empty((2, n[0], n[1] // 2 + 1), np.complex128)
+        spec = np.zeros((2, n[0], n[1] // 2 + 1), np.complex128)
+        work = np.empty_like(spec)
         num = np.empty((rh - th + 1, n[1]))
-        if rows.nbytes + spec.nbytes + num.nbytes <= _KEEP_MAX:
-            _KEEP.arrays = (key, (rows, spec, num))
+        if rows.nbytes + 2 * spec.nbytes + num.nbytes <= _KEEP_MAX:
+            _KEEP.arrays = (key, (rows, spec, work, num))
     rows[:rh, :rw] = src
-    return rows, spec, num
+    return rows, spec, work, num
 
 
-def _correlate_rows(rows: np.ndarray, spec: np.ndarray, num: np.ndarray, th: int,
-                    pp: Any = None) -> np.ndarray:
+def _correlate_rows(rows: np.ndarray, spec: np.ndarray, work: np.ndarray, num: np.ndarray,
+                    th: int, pp: Any = None) -> np.ndarray:
     """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT, with
     the arrays of :func:`_fft_buffers`, the reversed template in ``rows`` (columns of ``num``
     outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding (see
@@ -235,26 +237,25 @@ def _correlate_rows(rows: np.ndarray, spec: np.ndarray, num: np.ndarray, th: int
     # more) and laid out as one array: the region's n0 rows (it sits at their end, shifted
     # down by d, which shifts the result by d) and then the template's n0, its zero rows never
     # transformed. Then the columns of both in one call, and of the product only the valid
-    # rows are transformed back.
+    # rows are transformed back. The column transforms write into work, so that the zeros of
+    # spec stay for the next call (refilled at every call they cost 3-5 us).
     d = n0 - rh
-    spec[0, :d] = 0
-    spec[1, th:] = 0
     if pp is not None:
         # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
         pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec.reshape(2 * n0, m)[d:n0 + th],
                nthreads=1)
-        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=spec, nthreads=1)
-        prod = spec[0]
-        prod *= spec[1]
+        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=work, nthreads=1)
+        prod = work[0]
+        prod *= work[1]
         pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
         return pp.c2r(prod[d + th - 1:], axes=(1,), lastsize=n1, forward=False, inorm=2,
                       out=num, nthreads=1)
     from scipy import fft
 
     spec.reshape(2 * n0, m)[d:n0 + th] = fft.rfft(rows, axis=1)
-    spec = fft.fft(spec, axis=1)
-    prod = spec[0]
-    prod *= spec[1]
+    both = fft.fft(spec, axis=1)
+    prod = both[0]
+    prod *= both[1]
     return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
 
 
@@ -262,9 +263,9 @@ def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.n
     """:func:`_correlate_rows` of the zero-mean template ``t`` over ``region``, in a new
     array."""
     th, tw = t.shape
-    rows, spec, num = _fft_buffers(region, th, tw)
+    rows, spec, work, num = _fft_buffers(region, th, tw)
     rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    return _correlate_rows(rows, spec, num, th, pp).copy()
+    return _correlate_rows(rows, spec, work, num, th, pp).copy()
 
 
 def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
@@ -272,10 +273,10 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
     correlations computed by FFT; the kernel normalises them."""
     th, tw = t.shape
-    rows, spec, num = _fft_buffers(region, th, tw)
+    rows, spec, work, num = _fft_buffers(region, th, tw)
     rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    kern.zncc_normalise(_correlate_rows(rows, spec, num, th, _pocketfft_binding()), tw - 1, tss,
-                        rows[:region.shape[0]], th, tw, out)
+    kern.zncc_normalise(_correlate_rows(rows, spec, work, num, th, _pocketfft_binding()),
+                        tw - 1, tss, rows[:region.shape[0]], th, tw, out)
 
 
 class MatchResult(NamedTuple):
@@ -375,7 +376,7 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if direct:
         region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
     else:   # the FFT's padded rows hold the one float64 copy of the region
-        rows, spec, num = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
+        rows, spec, work, num = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
         region = rows[:r1 - r0 + 1]
     if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
             np.isfinite(traw).all() and np.isfinite(region).all()):
@@ -394,8 +395,8 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
         kern.zncc_search(t, tss, region, s)
     else:
         rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-        kern.zncc_normalise(_correlate_rows(rows, spec, num, th, _pocketfft_binding()), tw - 1,
-                            tss, region, th, tw, s)
+        num = _correlate_rows(rows, spec, work, num, th, _pocketfft_binding())
+        kern.zncc_normalise(num, tw - 1, tss, region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
     # costs 1.2 us of a 43 us call at w2=7, search=7; the column maxima's argmax and then the
     # column's took 5.5 against 3.7 us at 65x65)
