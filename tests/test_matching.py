@@ -318,6 +318,48 @@ def test_imatch_without_the_binding_gives_the_same_scores(monkeypatch):
     assert with_binding.xm.tolist() == without.xm.tolist() == [-4, 3, pytest.approx(1, abs=1e-9)]
 
 
+def test_imatch_fft_arrays_kept_between_calls_give_fresh_results():
+    # the FFT path keeps its arrays for the thread's next call of the same layout: calls of
+    # other layouts in between (another template width over the same region, another
+    # region), a failed call, and other threads must not leave anything in them
+    from concurrent.futures import ThreadPoolExecutor
+
+    from mvt.matching import similarity
+
+    rng = np.random.default_rng(21)
+    region = np.ascontiguousarray(rng.random((95, 95)) * 255)
+    k = load("_match")
+
+    def scores(th, tw, reg=region):
+        t = rng.random((th, tw)) * 50
+        t -= t.mean()
+        tss = float((t * t).sum())
+        ny, nx = reg.shape[0] - th + 1, reg.shape[1] - tw + 1
+        return _fft(k, t, tss, reg, ny, nx), _direct(k, t, tss, reg, ny, nx)
+
+    for th, tw in [(31, 31), (31, 9), (31, 31), (5, 31), (31, 31)]:
+        fft, direct = scores(th, tw)
+        np.testing.assert_allclose(fft, direct, atol=1e-11)
+    im = rng.random((300, 300)) * 255
+    bad = im.copy()
+    bad[150, 150] = np.nan
+    want = [mvt.imatch(im, np.roll(im, (i, -i), axis=(0, 1)), 150, 150, 15, 32) for i in range(4)]
+    with pytest.raises(ValueError, match="NaN"):
+        mvt.imatch(im, bad, 150, 150, 15, 32)  # fails after its region went into the arrays
+    assert similarity._KEEP.arrays[0] == (95, 95, 31, 31)
+    with ThreadPoolExecutor(2) as pool:
+        got = list(pool.map(lambda i: mvt.imatch(im, np.roll(im, (i, -i), axis=(0, 1)), 150, 150,
+                                                 15, 32 + (i % 2) * 8) if i < 4 else None,
+                            [0, 1, 2, 3] * 5))
+    for i, r in enumerate(got):
+        if i % 4 % 2 == 0:
+            assert np.array_equal(r.s, want[i % 4].s) and r.xm.tolist() == want[i % 4].xm.tolist()
+        else:  # search 40: its own layout; the same best offset as search 32
+            assert r.s.shape == (81, 81) and r.xm[:2].tolist() == want[i % 4].xm[:2].tolist()
+    again = [mvt.imatch(im, np.roll(im, (i, -i), axis=(0, 1)), 150, 150, 15, 32) for i in range(4)]
+    assert all(np.array_equal(a.s, w.s) for a, w in zip(again, want, strict=True))
+
+
 def test_zncc_normalise_clips_to_the_unit_interval(backend):
     # rounding can carry a score just past +-1; the kernel clips, on every backend
     k = load("_match", backend)
