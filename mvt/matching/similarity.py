@@ -175,7 +175,7 @@ def _pocketfft_binding() -> Any:
 
 _POCKETFFT: Any = False  # not looked for yet
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
-# The FFT path's three arrays, kept per thread for the next call of the same layout: imatch is
+# The FFT path's four arrays, kept per thread for the next call of the same layout: imatch is
 # called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
 # every call were paged in again at every call in some processes (glibc returns the top of
 # the heap to the system): w2=20, s=60 took 1026 us in the pytest-benchmark process, 450 us
