@@ -291,7 +291,8 @@ def test_imatch_fft_binding_and_public_scipy_fft_identical(th, ny, nx):
     from mvt.matching.similarity import _correlations_fft, _pocketfft_binding
 
     pp = _pocketfft_binding()
-    assert pp is not None  # this scipy has it: imatch's FFT path takes ~45 us less per call
+    if pp is None:  # a private API: a scipy without it (or changed) takes the public path
+        pytest.skip("this scipy's pocketfft binding is missing or differs: nothing to compare")
     rng = np.random.default_rng(th * ny + nx)
     region = np.ascontiguousarray(rng.random((th + ny - 1, th + nx - 1)) * 255)
     t = rng.random((th, th)) * 100
