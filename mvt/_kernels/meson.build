@@ -21,6 +21,7 @@ kernels = [
   '_moments',
   '_kmeans',
   '_colour',
+  '_mv',
   '_pnm',
 ]
 
@@ -47,7 +48,7 @@ kernels = [
 # smoothing is scalar loops (_vsmooth, _hsmooth): iharris 512 4.49 -> 3.49 ms, 2048 93.6 ->
 # 73.0 ms (-22 %), bit-identical; compile: about +20 s of CPU.
 # issue 27 (yuv): _hough's votes, four angles per pass, 512x512 edges, 180 angles: Nd 512
-# 11.1 -> 9.5 ms (-15 %), Nd 64 12.2 -> 9.5 ms (-22 %), bit-identical; compile: +3.5 s of CPU.
+# 11.1 -> 9.5 ms (-15 %), Nd 64 12.2 -> 9.5 ms (-22 %), bit-identical; compile: +4.4 s of CPU.
 simd_gain = {
   'avx2': ['_canny', '_morph', '_rank', '_rect', '_mono', '_colour', '_sepconv', '_match',
            '_harris', '_hough'],
@@ -94,6 +95,10 @@ py.install_sources(['_canny_np.py', '_colour_np.py', '_harris_np.py', '_hough_np
                     '_mono_np.py', '_morph_np.py', '_pnm_np.py', '_rank_np.py', '_rect_np.py',
                     '_regions_np.py', '_sepconv_np.py', '_sobel_np.py'],
                    subdir: 'mvt/_kernels')
+# issue 27 (engineer mv): _mv, the conditioning and design matrices of fmatrix and homography,
+# homography RANSAC's per-block steps and sample replay (15.3 s of CPU and 0.35 GB, ninja -j1;
+# baseline build only: its loops are sums in NumPy's order and call overhead)
+py.install_sources(['_mv_np.py'], subdir: 'mvt/_kernels')
 foreach k : kernels
   fs.copyfile(k + '.py', k + '_py.py', install: true,
               install_dir: py.get_install_dir() / 'mvt' / '_kernels')

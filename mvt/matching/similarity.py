@@ -15,6 +15,7 @@ Machine Vision Toolbox Release 2 manual: zncc, isimilarity, imatch.
 
 from __future__ import annotations
 
+import threading
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -130,8 +131,13 @@ def isimilarity(im1: Any, im2: Any, c1: Any, c2: Any, w: int) -> float:
 
 
 # Up to this many multiply-adds (rows of offsets x region width x template pixels: the
-# direct kernel sweeps whole rows) the direct sum is quicker (measured: the two cost the same
-# at 0.7-0.8 M); beyond it the correlation is done with FFTs, O(region log region) instead.
+# direct kernel sweeps whole rows) the direct sum is used; beyond it the correlation is done
+# with FFTs, O(region log region) instead. Chosen where the two cost the same (0.7-0.8 M)
+# before the FFT path lost ~60 us of call overhead (issue 27); measured after (one thread,
+# AVX2 build, 48 sizes w2 = 3..15, search 4..28) they cost the same at 0.46-0.53 M, and at
+# 0.77 M the FFT takes 44 us, the sums 64 (w2=15, s=8). Not moved: the calls in between would
+# get the FFT's scores, up to 2.2e-12 from the direct ones (300 random cases, the same best
+# offsets; against long-double ZNCC as accurate: max error 2.22e-12 direct, 2.23e-12 FFT).
 _DIRECT_MAX = 3 << 18
 
 
@@ -140,37 +146,126 @@ def _direct_is_quicker(ny: int, region_width: int, tsize: int) -> bool:
     return ny * region_width * tsize <= _DIRECT_MAX
 
 
-def _correlations_fft(t: np.ndarray, region: np.ndarray) -> np.ndarray:
-    """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT
-    (``num`` is ``(ny, n1)``, ``n1 >= rw`` the transform length: columns outside
-    ``tw - 1 .. rw - 1`` are not correlations)."""
+def _pocketfft_binding() -> Any:
+    """scipy's own binding of pocketfft, or None if it is missing or differs from what
+    :func:`_correlate_rows` expects (then scipy.fft's public functions are used).
+
+    The binding is private (``scipy.fft._pocketfft.pypocketfft``; the same ``c2c``, ``r2c``,
+    ``c2r`` since scipy 1.4), so it is taken only once it has given the public functions'
+    bits on a small case. Each public call costs ~5 us of argument handling (uarray dispatch,
+    the checks and normalisation of dtype, shape and norm) and allocates its result; at
+    w2=15, search=32 the four transforms are ~85 us of work, and with the binding writing into
+    arrays made once the correlations took 104 instead of 148 us, the same bits.
+    """
+    global _POCKETFFT
+    if _POCKETFFT is False:
+        _POCKETFFT = None
+        try:
+            from scipy.fft._pocketfft import pypocketfft as pp
+
+            rng = np.random.default_rng(0)
+            t = rng.random((3, 4))
+            region = rng.random((9, 11))
+            if np.array_equal(_correlations_fft(t, region, pp), _correlations_fft(t, region)):
+                _POCKETFFT = pp
+        except Exception:  # noqa: BLE001 -- any failure of a private API: the public path
+            _POCKETFFT = None
+    return _POCKETFFT
+
+
+_POCKETFFT: Any = False  # not looked for yet
+_FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
+# The FFT path's four arrays, kept per thread for the next call of the same layout: imatch is
+# called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
+# every call were paged in again at every call in some processes (glibc returns the top of
+# the heap to the system): w2=20, s=60 took 1026 us in the pytest-benchmark process, 450 us
+# with its arrays kept. At most this many bytes are kept per thread.
+_KEEP = threading.local()
+_KEEP_MAX = 1 << 24
+
+
+def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
+    """The arrays of :func:`_correlate_rows` for a ``th x tw`` template over the region ``src``
+    (``(rh, rw)``, any real dtype): ``rows``, ``spec``, ``work`` and ``num``.
+
+    ``rows`` is ``(rh + th, n1)`` float64, zero but for the region, converted here into its top
+    left; the caller puts the reversed template into ``rows[rh:, :tw]``. ``rows[:rh]``
+    (C-contiguous, zero beyond column ``rw``) is also the region the normalisation reads: it
+    makes the same column and running sums up to column ``rw``, so one float64 copy of the
+    region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) is zero but for the rows
+    the row transforms write; ``work`` (the same shape) and ``num`` (``(rh - th + 1, n1)``) are
+    only written into. The arrays of the thread's previous call are reused when the layout is
+    the same: each call writes the same parts of ``rows`` and ``spec``, so their zeros stay.
+    """
+    rh, rw = src.shape
+    key = (rh, rw, th, tw)
+    kept = getattr(_KEEP, "arrays", None)
+    if kept is not None and kept[0] == key:
+        rows, spec, work, num = kept[1]
+    else:
+        n = _FFT_LENGTHS.get((rh, rw))
+        if n is None:   # next_fast_len costs ~1.4 us a call
+            from scipy import fft
+
+            if len(_FFT_LENGTHS) > 1024:
+                _FFT_LENGTHS.clear()
+            # a circular correlation as long as the region (not region + template - 1): every
+            # valid offset's sum stays inside it without wrapping
+            n = _FFT_LENGTHS[rh, rw] = (fft.next_fast_len(rh, real=True),
+                                        fft.next_fast_len(rw, real=True))
+        rows = np.zeros((rh + th, n[1]))
+        spec = np.zeros((2, n[0], n[1] // 2 + 1), np.complex128)
+        work = np.empty_like(spec)
+        num = np.empty((rh - th + 1, n[1]))
+        if rows.nbytes + 2 * spec.nbytes + num.nbytes <= _KEEP_MAX:
+            _KEEP.arrays = (key, (rows, spec, work, num))
+    rows[:rh, :rw] = src
+    return rows, spec, work, num
+
+
+def _correlate_rows(rows: np.ndarray, spec: np.ndarray, work: np.ndarray, num: np.ndarray,
+                    th: int, pp: Any = None) -> np.ndarray:
+    """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT, with
+    the arrays of :func:`_fft_buffers`, the reversed template in ``rows`` (columns of ``num``
+    outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding (see
+    :func:`_pocketfft_binding`), which writes into ``num``; else scipy.fft's public functions,
+    which give the same bits in a new array."""
+    rh, n0, m = rows.shape[0] - th, spec.shape[1], spec.shape[2]
+    n1 = rows.shape[1]
+    # Circular correlation of the zero-padded region with the reversed template. The rows of
+    # both are transformed in one call (padded by _fft_buffers: scipy's own padding costs
+    # more) and laid out as one array: the region's n0 rows (it sits at their end, shifted
+    # down by d, which shifts the result by d) and then the template's n0, its zero rows never
+    # transformed. Then the columns of both in one call, and of the product only the valid
+    # rows are transformed back. The column transforms write into work, so that the zeros of
+    # spec stay for the next call (refilled at every call they cost 3-5 us).
+    d = n0 - rh
+    if pp is not None:
+        # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
+        pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec.reshape(2 * n0, m)[d:n0 + th],
+               nthreads=1)
+        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=work, nthreads=1)
+        prod = work[0]
+        prod *= work[1]
+        pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
+        return pp.c2r(prod[d + th - 1:], axes=(1,), lastsize=n1, forward=False, inorm=2,
+                      out=num, nthreads=1)
     from scipy import fft
 
-    th, tw = t.shape
-    rh, rw = region.shape
-    n0, n1 = fft.next_fast_len(rh, real=True), fft.next_fast_len(rw, real=True)
-    # Circular correlation of the zero-padded region with the reversed template. The rows of
-    # both are transformed in one call (padded here: scipy's own padding costs more) and laid
-    # out as one array: the region's n0 rows (it sits at their end, shifted down by d, which
-    # shifts the result by d) and then the template's n0, its zero rows never transformed.
-    # Then the columns of each, and of the product only the valid rows are transformed back.
-    # Each temporary is freed once used, so that few are alive at once: in a process that has
-    # freed no larger block, glibc hands the top of the heap back after each call and faults
-    # it in again on the next (w2=20, s=60: 449 page faults per call before, 162 now).
-    rows = np.zeros((rh + th, n1))
-    rows[:rh, :rw] = region
-    rows[rh:, :tw] = t[::-1, ::-1]
-    rowspec = fft.rfft(rows, axis=1)
-    del rows
-    d = n0 - rh
-    spec = np.empty((2 * n0, rowspec.shape[1]), rowspec.dtype)
-    spec[:d] = 0
-    spec[d:n0 + th] = rowspec
-    spec[n0 + th:] = 0
-    del rowspec
-    prod = fft.fft(spec[:n0], axis=0, overwrite_x=True)
-    prod *= fft.fft(spec[n0:], axis=0, overwrite_x=True)
+    spec.reshape(2 * n0, m)[d:n0 + th] = fft.rfft(rows, axis=1)
+    both = fft.fft(spec, axis=1)
+    prod = both[0]
+    prod *= both[1]
     return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
+
+
+def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.ndarray:
+    """:func:`_correlate_rows` of the zero-mean template ``t`` over ``region``, in a new
+    array."""
+    th, tw = t.shape
+    rows, spec, work, num = _fft_buffers(region, th, tw)
+    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
+    return _correlate_rows(rows, spec, work, num, th, pp).copy()
 
 
 def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
@@ -178,8 +273,10 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
     correlations computed by FFT; the kernel normalises them."""
     th, tw = t.shape
-    kern.zncc_normalise(_correlations_fft(t, region), np.int64(tw - 1), tss, region,
-                        np.int64(th), np.int64(tw), out)
+    rows, spec, work, num = _fft_buffers(region, th, tw)
+    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
+    kern.zncc_normalise(_correlate_rows(rows, spec, work, num, th, _pocketfft_binding()),
+                        tw - 1, tss, rows[:region.shape[0]], th, tw, out)
 
 
 class MatchResult(NamedTuple):
@@ -259,9 +356,10 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
 
     a = check_image(im1, "imatch", "im1", ndim=(2,))
     b = check_image(im2, "imatch", "im2", ndim=(2,))
-    x = check_int(x, "imatch", "x")
-    y = check_int(y, "imatch", "y")
-    w2 = check_int(w2, "imatch", "w2", min=0)
+    # check_int's own first test, here (~0.5 us each of a call of 40-250 us)
+    x = x if type(x) is int else check_int(x, "imatch", "x")
+    y = y if type(y) is int else check_int(y, "imatch", "y")
+    w2 = w2 if type(w2) is int and w2 >= 0 else check_int(w2, "imatch", "w2", min=0)
     xmin, xmax, ymin, ymax = _search(search)
     if not (w2 <= x < a.shape[1] - w2 and w2 <= y < a.shape[0] - w2):
         raise ValueError(f"imatch: the template window (half-width {w2}) at (x, y) = ({x}, {y}) "
@@ -271,27 +369,38 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if r0 < 0 or c0 < 0 or r1 >= b.shape[0] or c1 >= b.shape[1]:
         raise ValueError(f"imatch: the searched windows cover rows {r0}..{r1} and columns "
                          f"{c0}..{c1}, outside im2 of shape {b.shape}; reduce 'search' or 'w2'")
+    th = tw = 2 * w2 + 1
+    ny, nx = ymax - ymin + 1, xmax - xmin + 1
     traw = a[y - w2:y + w2 + 1, x - w2:x + w2 + 1].astype(np.float64).ravel()
-    region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
+    direct = _direct_is_quicker(ny, c1 - c0 + 1, traw.size)
+    if direct:
+        region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
+    else:   # the FFT's padded rows hold the one float64 copy of the region
+        rows, spec, work, num = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
+        region = rows[:r1 - r0 + 1]
     if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
             np.isfinite(traw).all() and np.isfinite(region).all()):
         raise ValueError("imatch: the template or the search region contains NaN or infinite "
                          "values")
-    tv = traw - traw.sum() / traw.size
+    # np.add.reduce is what traw.sum() calls, without its Python wrapper (3 us of 8, run
+    # between other calls)
+    tv = traw - np.add.reduce(traw) / traw.size
     tss = float(np.vdot(tv, tv))
     if tss <= 1e-12 * float(np.vdot(traw, traw)):
         tss = 0.0  # a constant template: no ZNCC anywhere
-    t = tv.reshape(2 * w2 + 1, 2 * w2 + 1)
-    ny, nx = ymax - ymin + 1, xmax - xmin + 1
+    t = tv.reshape(th, tw)
     kern = load("_match")
     s = np.empty((ny, nx))
-    if _direct_is_quicker(ny, region.shape[1], t.size):
+    if direct:
         kern.zncc_search(t, tss, region, s)
     else:
-        _zncc_search_fft(kern, t, tss, region, s)
+        rows[region.shape[0]:, :tw] = t[::-1, ::-1]
+        num = _correlate_rows(rows, spec, work, num, th, _pocketfft_binding())
+        kern.zncc_normalise(num, tw - 1, tss, region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
-    # costs 1.2 us of a 43 us call at w2=7, search=7)
+    # costs 1.2 us of a 43 us call at w2=7, search=7; the column maxima's argmax and then the
+    # column's took 5.5 against 3.7 us at 65x65)
     k = int(s.T.argmax())
     j, i = divmod(k, ny)
-    xm = np.array([xmin + j, ymin + i, s[i, j]], dtype=np.float64)
+    xm = np.array((float(xmin + j), float(ymin + i), s[i, j]))
     return MatchResult(xm, s)

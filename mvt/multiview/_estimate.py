@@ -4,6 +4,8 @@ Release 2 ('eig', 'svd', 'pinv', 'lsq') and RANSAC."""
 from __future__ import annotations
 
 import functools
+import math
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -67,6 +69,13 @@ def apply(T: np.ndarray, p: np.ndarray) -> np.ndarray:
 def check_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[np.ndarray, np.ndarray]:
     """Two (N, 2) point sets of equal length with at least ``min_rows`` points, not
     collinear."""
+    if usable(Pa) and usable(Pb) and Pa.shape[0] == Pb.shape[0] >= max(min_rows, 3):
+        # finite and certainly spread, both by one kernel pass each (else decided below)
+        K = kernel()
+        n = Pa.shape[0]
+        if K.points_spread(Pa.ravel("K"), Pa.flags.c_contiguous, n) and \
+                K.points_spread(Pb.ravel("K"), Pb.flags.c_contiguous, n):
+            return Pa, Pb
     pa = _points(Pa, func, "Pa")
     pb = _points(Pb, func, "Pb")
     if pa.shape[0] != pb.shape[0]:
@@ -89,7 +98,7 @@ def _collinear(func: str, name: str, p: np.ndarray) -> None:
         raise ValueError(f"{func}: the points of {name!r} are all collinear (or identical)")
 
 
-def _usable(P: Any) -> bool:
+def usable(P: Any) -> bool:
     """Whether ``P`` is a contiguous (N, 2) float64 array, which :func:`_points` takes as it
     is when it is finite."""
     return type(P) is np.ndarray and P.dtype == np.float64 and P.dtype.isnative and \
@@ -106,7 +115,7 @@ def conditioned_pair(func: str, Pa: Any, Pb: Any, min_rows: int) -> tuple[Any, .
     same order; the scatter matrices of the collinearity test are one product, whose rounding
     the test's margin covers whatever its order). The coordinates are ``x·s + tx`` (``x·s``
     is what ``apply(similarity(s, tx, ty), p)`` sums, ``x·s + y·0``)."""
-    if _usable(Pa) and _usable(Pb) and Pa.shape[0] == Pb.shape[0] >= min_rows:
+    if usable(Pa) and usable(Pb) and Pa.shape[0] == Pb.shape[0] >= min_rows:
         P = np.concatenate((Pa.T, Pb.T))
         fast = bool(np.isfinite(P).all())
     else:
@@ -156,7 +165,7 @@ def _points(P: Any, func: str, name: str) -> np.ndarray:
     """``check_points(P, func, name)``; a finite, contiguous (N, 2) float64 array as it is
     (check_points' copy keeps its layout, so the sums over it are the same; nothing here writes
     to it)."""
-    if _usable(P) and np.isfinite(P).all():
+    if usable(P) and np.isfinite(P).all():
         return P
     return check_points(P, func, name, ncols=2)
 
@@ -317,13 +326,17 @@ def fit_conditioned(pa: np.ndarray, pb: np.ndarray, design: Callable[[np.ndarray
 def scale_unit33(M: np.ndarray) -> np.ndarray:
     """Scale a 3x3 matrix so that ``M[2, 2] == 1``, or to unit Frobenius norm when that element
     is (nearly) 0, with a non-negative largest element."""
-    if abs(M[2, 2]) > 1e-10 * np.abs(M).max():
-        return M / M[2, 2]
+    flat = M.ravel().tolist()  # Python floats: a fifth of the time of the NumPy calls
+    # the test of np.abs(M).max(), which is NaN (and the test False) where an element is
+    if abs(flat[8]) > 1e-10 * max(map(abs, flat)) and not math.isnan(sum(flat)):
+        return M / flat[8]
     M = M / np.linalg.norm(M)
     return M if M.flat[np.argmax(np.abs(M))] > 0 else -M
 
 
 def check_how(how: Any, func: str, allow_ransac: bool = True, name: str = "how") -> str:
+    if type(how) is str and (how in METHODS or (allow_ransac and how == "ransac")):
+        return how  # as check_choice returns it, in a fraction of its time
     return check_choice(how, METHODS + (("ransac",) if allow_ransac else ()), func, name)
 
 
@@ -436,12 +449,27 @@ def _lstsq_batch(M: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def scale_unit33_batch(M: np.ndarray) -> np.ndarray:
-    """:func:`scale_unit33` of each of a stack (B, 3, 3)."""
-    big = np.abs(M).reshape(len(M), 9).max(axis=1)
-    out = M / M[:, 2:3, 2:3]
-    for i in np.flatnonzero(~(np.abs(M[:, 2, 2]) > 1e-10 * big)):
+    """:func:`scale_unit33` of each of a stack (B, 3, 3): the divisions by one kernel call,
+    the rare matrices scaled to unit norm by :func:`scale_unit33` itself."""
+    M = np.ascontiguousarray(M)
+    out = np.empty_like(M)
+    other = np.empty(len(M), dtype=bool)
+    kernel().scale_unit33(M, out, other)
+    for i in np.flatnonzero(other):
         out[i] = scale_unit33(M[i])
     return out
+
+
+def kernel() -> Any:
+    """The ``_mv`` kernel module (loaded at the first call)."""
+    if not _KERNEL:
+        from .._kernels import load
+
+        _KERNEL.append(load("_mv"))
+    return _KERNEL[0]
+
+
+_KERNEL: list[Any] = []
 
 
 def draw_samples(gen: np.random.Generator, n: int, k: int, m: int) -> np.ndarray:
@@ -472,8 +500,14 @@ def _replay_choice(bg: Any, n: int, k: int, m: int) -> np.ndarray | None:
     pending = int(state["has_uint32"])
     need = (2 * k - 1) * m
     raw = bg.random_raw((need - pending + 1) // 2)
-    replay = _replay_few if m <= _FEW else _replay_many
-    idx = replay(raw, int(state["uinteger"]), pending, n, k, m)
+    held = int(state["uinteger"])
+    if n < 2 ** 31 and sys.byteorder == "little":  # the words are the uint32 halves of raw
+        idx = np.empty((m, k), dtype=np.int64)
+        if not kernel().replay_choice(raw.view(np.uint32), held, pending, n, k, idx):
+            idx = None
+    else:
+        replay = _replay_few if m <= _FEW else _replay_many
+        idx = replay(raw, held, pending, n, k, m)
     if idx is None:
         bg.state = state
         return None
@@ -598,6 +632,7 @@ def ransac(
     rng: Any,
     fit_batch: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     inliers_batch: Callable[[np.ndarray], np.ndarray],
+    inliers_of: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Generic RANSAC. ``fit(idx)`` returns a model (or None for a degenerate sample);
     ``errors(model)`` returns an (N, 2) array of the two per-correspondence distances (both must
@@ -613,8 +648,14 @@ def ransac(
     The hypotheses of a block are then taken in order, with the stopping rule after each, so
     the samples tried, the model kept and the iteration RANSAC stops at are those of one sample
     at a time. A block is never longer than the iterations still allowed, and a generator passed
-    in is left where one sample at a time leaves it.
+    in is left where one sample at a time leaves it. ``inliers_of(model)``, when given, is the
+    mask ``np.all(errors(model) <= thresh, axis=1)`` of the refits on the consensus set, decided
+    the same way in less time.
     """
+    if inliers_of is None:
+        def inliers_of(model: np.ndarray) -> np.ndarray:
+            return np.all(errors(model) <= thresh, axis=1)
+
     try:
         gen = np.random.default_rng(rng)
     except (TypeError, ValueError) as exc:
@@ -690,7 +731,7 @@ def ransac(
         model = fit(np.flatnonzero(inliers))
         if model is None:
             break
-        new = np.all(errors(model) <= thresh, axis=1)
+        new = inliers_of(model)
         if new.sum() < sample_size or np.array_equal(new, inliers):
             # the final fit below would be this one again, on the same set
             return model, new
@@ -698,7 +739,7 @@ def ransac(
     model = fit(np.flatnonzero(inliers))
     if model is None:
         raise ValueError(f"{func}: RANSAC's consensus set is degenerate")
-    return model, np.all(errors(model) <= thresh, axis=1)
+    return model, inliers_of(model)
 
 
 # Largest number of RANSAC hypotheses fitted and scored at once.
