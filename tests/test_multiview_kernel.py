@@ -182,25 +182,38 @@ def test_homography_within_is_hypot_of_the_transfer(backend, thresh):
     q += d * (r / np.hypot(d[:, 0], d[:, 1]))[:, None]
     q[7] = np.inf
     lo, hi = hm._near(thresh)
-    mask = np.empty((5, 300), dtype=bool)
-    counts = np.empty(5, dtype=np.int64)
-    first = np.ones((5, 300), dtype=bool)
-    first[:, ::3] = False
+    first = np.ones((5, 300), dtype=np.uint8)
+    first[:, ::3] = 0
     K = load("_mv", backend)
+    extreme = not 1e-100 < thresh < 1e100  # the squares would underflow or overflow
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for both in (False, True):
-            mask[:] = first
-            K.homography_within(p, q, H, thresh, lo, hi, both, mask, counts)
+            want = np.empty((5, 300), dtype=bool)
+            d2 = np.empty((5, 300))
             for r in range(5):
                 t = np.empty_like(p)
                 load("_colour").homtrans(p, np.ascontiguousarray(H[r]), t)
-                want = np.hypot(*(t - q).T) <= thresh
-                if both:
-                    want &= first[r]
-                np.testing.assert_array_equal(mask[r], want)
-                assert counts[r] == want.sum()
-    assert 0 < counts[0] < 300
-
+                u, v = (t - q).T
+                want[r] = np.hypot(u, v) <= thresh
+                d2[r] = u * u + v * v
+            if both:
+                want &= first.view(bool)
+            code = first.copy()
+            undecided = K.homography_within(p, q, H, lo, hi, both, code)
+            # 1 / 0 where the squared distance decides, 2 where hypot must (near or NaN)
+            expect = np.where(d2 <= lo, 1, np.where(d2 > hi, 0, 2))
+            if both:
+                expect[first == 0] = 0
+            np.testing.assert_array_equal(code, expect)
+            assert undecided == np.count_nonzero(expect == 2)
+            assert np.all(want[code == 1]) and not np.any(want[code == 0])
+            if extreme:  # the squares would underflow or overflow: hypot decides all
+                assert undecided == (first.sum() if both else first.size)
+            else:
+                assert 0 < undecided < first.size // 2
+            mask = first.copy()
+            np.testing.assert_array_equal(hm._within_into(p, q, H, thresh, both, mask), want)
+            assert 0 < want[0].sum() < 300
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

@@ -280,42 +280,37 @@ def scale_unit33(M, out, other):
                 out[j, r, c] = M[j, r, c] / m
 
 
-#pythran export homography_within(float64[:, :] order(C), float64[:, :] order(C), float64[:, :, :] order(C), float, float, float, bool, bool[:, :] order(C), int64[:])  # noqa: E501
-def homography_within(p, q, H, thresh, lo, hi, both, mask, counts):
-    """``mask[r, i]``: whether the point p[i] mapped by ``H[r]`` (each sum left to right,
-    then the division, as ``homtrans``) is within ``thresh`` of q[i], as ``numpy.hypot``
-    decides it (NaN: not within); ``both``: and ``mask[r, i]`` already. ``counts[r]``: the
-    number of True in ``mask[r]``. ``hypot(u, v)`` is computed only where ``u² + v²`` is
-    between ``lo`` and ``hi``, ``(thresh·(1 ∓ 1e-9))²`` (``homography._within``)."""
+#pythran export homography_within(float64[:, :] order(C), float64[:, :] order(C), float64[:, :, :] order(C), float, float, bool, uint8[:, :] order(C))  # noqa: E501
+def homography_within(p, q, H, lo, hi, both, mask):
+    """``mask[r, i]``: 1 where the point p[i] mapped by ``H[r]`` (each sum left to right, then
+    the division, as ``homtrans``) is certainly within the threshold of q[i] (its squared
+    distance at most ``lo``), 0 where it is certainly not (beyond ``hi``), 2 where ``hypot``
+    must decide (between them, or NaN; ``homography._within``, which computes it: glibc's
+    ``hypot`` here would need glibc 2.35, beyond the wheel's manylinux_2_31). ``both``: only
+    where ``mask[r, i]`` is 1 already, the others left 0. Returns the number of 2s."""
     n = p.shape[0]
-    exact = not (1e-100 < thresh < 1e100)  # the squares would underflow or overflow
+    undecided = 0
     for r in range(H.shape[0]):
         h00, h01, h02 = H[r, 0, 0], H[r, 0, 1], H[r, 0, 2]
         h10, h11, h12 = H[r, 1, 0], H[r, 1, 1], H[r, 1, 2]
         h20, h21, h22 = H[r, 2, 0], H[r, 2, 1], H[r, 2, 2]
-        count = 0
         for i in range(n):
-            if both and not mask[r, i]:
+            if both and mask[r, i] == 0:
                 continue
             x = p[i, 0]
             y = p[i, 1]
             s = h20 * x + h21 * y + h22
             u = (h00 * x + h01 * y + h02) / s - q[i, 0]
             v = (h10 * x + h11 * y + h12) / s - q[i, 1]
-            if exact:
-                ok = np.hypot(u, v) <= thresh
-            else:
-                d2 = u * u + v * v
-                if d2 <= lo:
-                    ok = True
-                elif d2 > hi:
-                    ok = False
-                else:  # near the threshold, or NaN
-                    ok = np.hypot(u, v) <= thresh
-            mask[r, i] = ok
-            if ok:
-                count += 1
-        counts[r] = count
+            d2 = u * u + v * v
+            if d2 <= lo:
+                mask[r, i] = 1
+            elif d2 > hi:
+                mask[r, i] = 0
+            else:  # near the threshold, or NaN
+                mask[r, i] = 2
+                undecided += 1
+    return undecided
 
 
 #pythran export homography_design(float64[:], bool, float64[:], bool, float64[:, :, :] order(C), float64[:, :] order(C), float64[:, :] order(C))  # noqa: E501

@@ -99,13 +99,14 @@ def scale_unit33(M: np.ndarray, out: np.ndarray, other: np.ndarray) -> None:
         other[:] = ~(np.abs(M[:, 2, 2]) > 1e-10 * big)
 
 
-def homography_within(p: np.ndarray, q: np.ndarray, H: np.ndarray, thresh: float, lo: float,
-                      hi: float, both: bool, mask: np.ndarray, counts: np.ndarray) -> None:
-    """``mask[r, i]``: whether ``H[r]`` maps p[i] within ``thresh`` of q[i] (and ``mask``
-    already, with ``both``), as ``numpy.hypot`` decides it; ``counts``: the True per row."""
+def homography_within(p: np.ndarray, q: np.ndarray, H: np.ndarray, lo: float, hi: float,
+                      both: bool, mask: np.ndarray) -> int:
+    """``mask[r, i]``: 1 where ``H[r]`` maps p[i] with a squared distance to q[i] of at most
+    ``lo``, 0 where beyond ``hi``, 2 between them or NaN (and 0 where ``mask`` is 0 already,
+    with ``both``). Returns the number of 2s."""
     x, y = p[:, 0], p[:, 1]
     h = H[..., None]
-    with np.errstate(all="ignore"):  # NaN and inf: not within
+    with np.errstate(all="ignore"):  # NaN and inf: for hypot to decide
         s = h[:, 2, 0] * x
         s += h[:, 2, 1] * y
         s += h[:, 2, 2]
@@ -119,19 +120,13 @@ def homography_within(p: np.ndarray, q: np.ndarray, H: np.ndarray, thresh: float
         v += h[:, 1, 2]
         v /= s
         v -= q[:, 1]
-        if not 1e-100 < thresh < 1e100:  # the squares would underflow or overflow
-            ok = np.hypot(u, v) <= thresh
-        else:
-            d2 = np.multiply(u, u, out=s)
-            d2 += v * v
-            ok = d2 <= lo
-            near = ~(ok | (d2 > hi))  # and NaN
-            if near.any():
-                ok[near] = np.hypot(u[near], v[near]) <= thresh
+        d2 = np.multiply(u, u, out=s)
+        d2 += v * v
+    code = np.where(d2 <= lo, 1, np.where(d2 > hi, 0, 2))
     if both:
-        ok &= mask
-    mask[:] = ok
-    counts[:] = ok.sum(axis=1)
+        code[mask == 0] = 0
+    mask[:] = code
+    return int(np.count_nonzero(code == 2))
 
 
 def homography_design(a: np.ndarray, a_rows: bool, b: np.ndarray, b_rows: bool, T: np.ndarray,

@@ -3,6 +3,7 @@ to points) and ``invhomog`` (Faugeras-Lustman decomposition into motion and plan
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -155,17 +156,34 @@ def _within(p: np.ndarray, H: np.ndarray, q: np.ndarray, thresh: float) -> np.nd
     ulps of the true one, decides the same way (``_kernels._mv.homography_within``)."""
     if p.ndim == 3:
         return np.stack([_within(p[d], H[d], q[d], thresh) for d in range(len(p))])
-    mask = np.empty((H.shape[0], p.shape[0]), dtype=bool)
-    counts = np.empty(H.shape[0], dtype=np.int64)
+    mask = np.empty((H.shape[0], p.shape[0]), dtype=np.uint8)
+    return _within_into(np.ascontiguousarray(p), np.ascontiguousarray(q),
+                        np.ascontiguousarray(H), float(thresh), False, mask)
+
+
+def _within_into(p: np.ndarray, q: np.ndarray, H: np.ndarray, thresh: float, both: bool,
+                 mask: np.ndarray) -> np.ndarray:
+    """:func:`_within` of C-contiguous p, q (N, 2) and H (B, 3, 3) into the uint8 ``mask`` (B,
+    N), returned as bool; ``both``: and ``mask`` already. The kernel decides by the squared
+    distance; the transfers it leaves undecided (within 1e-9 of the threshold, or NaN) are
+    made again here, the same operations in the same order, for ``numpy.hypot``."""
     lo, hi = _near(thresh)
-    kernel().homography_within(np.ascontiguousarray(p), np.ascontiguousarray(q),
-                               np.ascontiguousarray(H), float(thresh), lo, hi, False, mask,
-                               counts)
-    return mask
+    if kernel().homography_within(p, q, H, lo, hi, both, mask):
+        r, i = np.nonzero(mask == 2)
+        h, x, y = H[r], p[i, 0], p[i, 1]
+        with np.errstate(all="ignore"):  # NaN and inf: not within
+            s = h[:, 2, 0] * x + h[:, 2, 1] * y + h[:, 2, 2]
+            u = (h[:, 0, 0] * x + h[:, 0, 1] * y + h[:, 0, 2]) / s - q[i, 0]
+            v = (h[:, 1, 0] * x + h[:, 1, 1] * y + h[:, 1, 2]) / s - q[i, 1]
+            mask[r, i] = np.hypot(u, v) <= thresh
+    return mask.view(bool)
 
 
 def _near(thresh: float) -> tuple[float, float]:
-    """The squared distances between which ``hypot`` decides: ``(thresh·(1 ∓ 1e-9))²``."""
+    """The squared distances between which ``hypot`` decides: ``(thresh·(1 ∓ 1e-9))²``, or
+    all of them where the squares would underflow or overflow."""
+    if not 1e-100 < thresh < 1e100:
+        return -1.0, math.inf
     return (thresh * (1 - 1e-9)) ** 2, (thresh * (1 + 1e-9)) ** 2
 
 
@@ -289,20 +307,15 @@ def homography(
     def fit_batch(idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return fit_each(lambda i: _fit_samples(pa, pb, i), fit, idx)
 
-    within = kernel().homography_within
-    lo, hi = _near(th)
-
     def inliers_batch(Hs: np.ndarray) -> np.ndarray:
         try:
             His = inv(Hs)
         except np.linalg.LinAlgError:  # one of them singular: each alone
             return np.array([np.all(errors(H) <= th, axis=1) for H in Hs])
         # _within both ways: the points within th of their transfer by H, and back by H⁻¹
-        mask = np.empty((len(Hs), len(pa)), dtype=bool)
-        counts = np.empty(len(Hs), dtype=np.int64)
-        within(pa, pb, Hs, th, lo, hi, False, mask, counts)
-        within(pb, pa, His, th, lo, hi, True, mask, counts)
-        return mask
+        mask = np.empty((len(Hs), len(pa)), dtype=np.uint8)
+        _within_into(pa, pb, Hs, th, False, mask)
+        return _within_into(pb, pa, His, th, True, mask)
 
     H, inliers = ransac("homography", len(pa), 4, fit, errors, n_iter, th, rng, fit_batch,
                         inliers_batch, lambda H: inliers_batch(H[None])[0])
