@@ -49,7 +49,6 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -208,15 +207,11 @@ def write_results(path: str | os.PathLike, groups: Sequence[Mapping[str, Any]],
     doc["groups"] = [dict(g) for g in groups]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(doc, f, indent=1, allow_nan=False)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    from mvt.io._format import atomic_write  # the file keeps its mode (mkstemp's is 0600)
+
+    with atomic_write(path, "w") as f:
+        json.dump(doc, f, indent=1, allow_nan=False)
+        f.write("\n")
 
 
 def read_results(path: str | os.PathLike) -> dict[str, Any]:
