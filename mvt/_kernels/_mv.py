@@ -87,15 +87,12 @@ def _pairwise(a, o, n):
         d -= 1
 
 
-def _condition(p, rows, n, T, k, q):
-    """Hartley's conditioning of the n points of flat ``p``: the similarity into ``T[k]``, the
-    conditioned coordinates into ``q[2 k]`` (x) and ``q[2 k + 1]`` (y). False, before any
-    arithmetic, when a coordinate is not finite or beyond 1e100 (where squares could
-    overflow), and when the mean distance is 0 or the points are not certainly spread
-    (``_estimate._spread_of``); nothing is then written."""
+def _centroid(p, rows, n):
+    """``(ok, cx, cy)``: the centroid of the n points of flat ``p`` with NumPy's sums (see
+    above); ok False, and nothing summed, when a coordinate is not finite or beyond 1e100."""
     for i in range(2 * n):
         if not abs(p[i]) <= _LARGE:
-            return False
+            return False, 0.0, 0.0
     if rows:
         cx = p[0]
         cy = p[1]
@@ -105,8 +102,25 @@ def _condition(p, rows, n, T, k, q):
     else:
         cx = _pairwise(p, 0, n)
         cy = _pairwise(p, n, n)
-    cx /= n
-    cy /= n
+    return True, cx / n, cy / n
+
+
+def _spread(sxx, sxy, syy, n):
+    """Whether the centred scatter of n points is certainly not that of collinear points
+    (``_estimate._spread_of``)."""
+    t = 1e-10 + 8.0 * n * _EPS
+    return sxx * syy - sxy * sxy > t * (sxx + syy) ** 2
+
+
+def _condition(p, rows, n, T, k, q):
+    """Hartley's conditioning of the n points of flat ``p``: the similarity into ``T[k]``, the
+    conditioned coordinates into ``q[2 k]`` (x) and ``q[2 k + 1]`` (y). False, before any
+    arithmetic, when a coordinate is not finite or beyond 1e100 (where squares could
+    overflow), and when the mean distance is 0 or the points are not certainly spread
+    (``_estimate._spread_of``); nothing is then written."""
+    ok, cx, cy = _centroid(p, rows, n)
+    if not ok:
+        return False
     r = np.empty(n)
     sxx = 0.0
     sxy = 0.0
@@ -123,8 +137,7 @@ def _condition(p, rows, n, T, k, q):
         sxy += dx * dy
         syy += dy * dy
     dist = _pairwise(r, 0, n) / n
-    t = 1e-10 + 8.0 * n * _EPS
-    if not (dist > 0 and sxx * syy - sxy * sxy > t * (sxx + syy) ** 2):
+    if not (dist > 0 and _spread(sxx, sxy, syy, n)):
         return False
     s = np.sqrt(2.0) / dist
     tx = -s * cx
@@ -354,20 +367,9 @@ def points_spread(p, rows, n):
     """True when the n points of flat ``p`` (as for :func:`fmatrix_design`) are finite
     (within 1e100) and certainly not collinear (``_estimate._spread``, on the centred
     coordinates); False leaves the decision to ``_estimate.check_pair``."""
-    for i in range(2 * n):
-        if not abs(p[i]) <= _LARGE:
-            return False
-    if rows:
-        cx = p[0]
-        cy = p[1]
-        for i in range(1, n):
-            cx += p[2 * i]
-            cy += p[2 * i + 1]
-    else:
-        cx = _pairwise(p, 0, n)
-        cy = _pairwise(p, n, n)
-    cx /= n
-    cy /= n
+    ok, cx, cy = _centroid(p, rows, n)
+    if not ok:
+        return False
     sxx = 0.0
     sxy = 0.0
     syy = 0.0
@@ -381,8 +383,7 @@ def points_spread(p, rows, n):
         sxx += dx * dx
         sxy += dx * dy
         syy += dy * dy
-    t = 1e-10 + 8.0 * n * _EPS
-    return sxx * syy - sxy * sxy > t * (sxx + syy) ** 2
+    return _spread(sxx, sxy, syy, n)
 
 
 #pythran export replay_choice(uint32[:], int, int, int, int, int64[:, :] order(C))
