@@ -122,6 +122,18 @@ def test_homography_errors():
         homography(uv0, uvf, "ransac", 10, -1.0)
 
 
+@pytest.mark.parametrize("func", [homography, fmatrix])
+@pytest.mark.parametrize("how", ["lsq", "ransac"])
+def test_point_sets_that_are_not_arrays_name_the_argument(func, how):
+    # the kernel fast paths look at shapes only after taking the arrays as usable (a fuzz
+    # case: homography(None, None) raised AttributeError)
+    uv0, uvf = homtest()
+    for pa, pb, name in [(None, None, "Pa"), (uv0, None, "Pb"), ([[0, 0]] * 8, 3.0, "Pb"),
+                         (uv0[:, 0], uvf, "Pa")]:
+        with pytest.raises((TypeError, ValueError), match=f"{func.__name__}: .*'{name}'"):
+            func(pa, pb, how)
+
+
 def _outlier_set(rng, n=100, frac=0.2):
     H0 = _random_homography(rng)
     P = rng.uniform(0, 640, (n, 2))

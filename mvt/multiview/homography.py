@@ -87,9 +87,9 @@ def _fit_usable(pa: np.ndarray, pb: np.ndarray, how: str) -> np.ndarray | None:
     """:func:`_fit` of two contiguous (N, 2) float64 point sets, N > 4, finite and certainly
     not collinear, by one kernel call for the conditioning and the design matrix (the bits
     of :func:`_estimate.condition` and :func:`_design`: tested); None for any other input."""
-    n = pa.shape[0]
-    if not (usable(pa) and usable(pb)) or pb.shape[0] != n or n <= 4:
+    if not (usable(pa) and usable(pb)) or pb.shape[0] != pa.shape[0] or pa.shape[0] <= 4:
         return None
+    n = pa.shape[0]
     T = np.empty((2, 3, 3))
     At = np.empty((9, 2 * n))
     if not kernel().homography_design(pa.ravel("K"), pa.flags.c_contiguous, pb.ravel("K"),
