@@ -105,6 +105,29 @@ def _centroid(p, rows, n):
     return True, cx / n, cy / n
 
 
+def _scatter(p, rows, n, cx, cy, r):
+    """The centred scatter ``(sxx, sxy, syy)`` of the n points of flat ``p`` about ``(cx,
+    cy)``, summed in point order; each point's distance from it into ``r`` unless ``r`` is
+    empty."""
+    dists = r.shape[0] > 0
+    sxx = 0.0
+    sxy = 0.0
+    syy = 0.0
+    for i in range(n):
+        if rows:
+            dx = p[2 * i] - cx
+            dy = p[2 * i + 1] - cy
+        else:
+            dx = p[i] - cx
+            dy = p[n + i] - cy
+        if dists:
+            r[i] = np.sqrt(dx * dx + dy * dy)
+        sxx += dx * dx
+        sxy += dx * dy
+        syy += dy * dy
+    return sxx, sxy, syy
+
+
 def _spread(sxx, sxy, syy, n):
     """Whether the centred scatter of n points is certainly not that of collinear points
     (``_estimate._spread_of``)."""
@@ -122,20 +145,7 @@ def _condition(p, rows, n, T, k, q):
     if not ok:
         return False
     r = np.empty(n)
-    sxx = 0.0
-    sxy = 0.0
-    syy = 0.0
-    for i in range(n):
-        if rows:
-            dx = p[2 * i] - cx
-            dy = p[2 * i + 1] - cy
-        else:
-            dx = p[i] - cx
-            dy = p[n + i] - cy
-        r[i] = np.sqrt(dx * dx + dy * dy)
-        sxx += dx * dx
-        sxy += dx * dy
-        syy += dy * dy
+    sxx, sxy, syy = _scatter(p, rows, n, cx, cy, r)
     dist = _pairwise(r, 0, n) / n
     if not (dist > 0 and _spread(sxx, sxy, syy, n)):
         return False
@@ -370,19 +380,7 @@ def points_spread(p, rows, n):
     ok, cx, cy = _centroid(p, rows, n)
     if not ok:
         return False
-    sxx = 0.0
-    sxy = 0.0
-    syy = 0.0
-    for i in range(n):
-        if rows:
-            dx = p[2 * i] - cx
-            dy = p[2 * i + 1] - cy
-        else:
-            dx = p[i] - cx
-            dy = p[n + i] - cy
-        sxx += dx * dx
-        sxy += dx * dy
-        syy += dy * dy
+    sxx, sxy, syy = _scatter(p, rows, n, cx, cy, np.empty(0))
     return _spread(sxx, sxy, syy, n)
 
 

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..multiview._estimate import apply_batch, normaliser_batch
+
 __all__ = ["fmatrix_design", "homography_bases", "homography_design", "homography_scale_bases",
            "homography_within", "points_spread", "replay_choice", "scale_unit33"]
 
@@ -56,23 +58,11 @@ def homography_bases(pa: np.ndarray, pb: np.ndarray, idx: np.ndarray, S: np.ndar
                      X: np.ndarray) -> None:
     """The samples ``idx`` (B, k) of pa, pb conditioned: similarities into ``S[:2B]``, the
     conditioned homogeneous points as the columns of ``X`` (2B, 3, k)."""
-    B, k = idx.shape
+    B = len(idx)
     p = np.concatenate([pa[idx], pb[idx]])
-    c = np.add.reduce(p, axis=1) / k
-    d = p - c[:, None, :]
-    d *= d
-    r = np.add.reduce(d, axis=2)
-    np.sqrt(r, out=r)
-    dist = np.add.reduce(r, axis=1) / k
-    s = np.ones_like(dist)
-    pos = dist > 0
-    s[pos] = np.sqrt(2.0) / dist[pos]
     T = S[:2 * B]
-    T[:] = 0.0
-    T[:, 0, 0] = T[:, 1, 1] = s
-    T[:, :2, 2] = -s[:, None] * c
-    T[:, 2, 2] = 1.0
-    X[:, :2] = np.swapaxes(p * s[:, None, None] + T[:, None, :2, 2], 1, 2)
+    T[:] = normaliser_batch(p)
+    X[:, :2] = np.swapaxes(apply_batch(T, p), 1, 2)
     X[:, 2] = 1.0
 
 
