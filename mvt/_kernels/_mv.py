@@ -135,6 +135,19 @@ def _spread(sxx, sxy, syy, n):
     return sxx * syy - sxy * sxy > t * (sxx + syy) ** 2
 
 
+def _similarity(T, k, s, tx, ty):
+    """``T[k]``: the similarity ``[[s, 0, tx], [0, s, ty], [0, 0, 1]]``."""
+    T[k, 0, 0] = s
+    T[k, 0, 1] = 0.0
+    T[k, 0, 2] = tx
+    T[k, 1, 0] = 0.0
+    T[k, 1, 1] = s
+    T[k, 1, 2] = ty
+    T[k, 2, 0] = 0.0
+    T[k, 2, 1] = 0.0
+    T[k, 2, 2] = 1.0
+
+
 def _condition(p, rows, n, T, k, q):
     """Hartley's conditioning of the n points of flat ``p``: the similarity into ``T[k]``, the
     conditioned coordinates into ``q[2 k]`` (x) and ``q[2 k + 1]`` (y). False, before any
@@ -159,15 +172,7 @@ def _condition(p, rows, n, T, k, q):
         else:
             q[2 * k, i] = p[i] * s + tx
             q[2 * k + 1, i] = p[n + i] * s + ty
-    T[k, 0, 0] = s
-    T[k, 0, 1] = 0.0
-    T[k, 0, 2] = tx
-    T[k, 1, 0] = 0.0
-    T[k, 1, 1] = s
-    T[k, 1, 2] = ty
-    T[k, 2, 0] = 0.0
-    T[k, 2, 1] = 0.0
-    T[k, 2, 2] = 1.0
+    _similarity(T, k, s, tx, ty)
     return True
 
 
@@ -227,15 +232,7 @@ def _basis(p, idx, j, T, X, o):
         X[o, 0, t] = p[i, 0] * s + tx
         X[o, 1, t] = p[i, 1] * s + ty
         X[o, 2, t] = 1.0
-    T[o, 0, 0] = s
-    T[o, 0, 1] = 0.0
-    T[o, 0, 2] = tx
-    T[o, 1, 0] = 0.0
-    T[o, 1, 1] = s
-    T[o, 1, 2] = ty
-    T[o, 2, 0] = 0.0
-    T[o, 2, 1] = 0.0
-    T[o, 2, 2] = 1.0
+    _similarity(T, o, s, tx, ty)
 
 
 #pythran export homography_bases(float64[:, :] order(C), float64[:, :] order(C), int64[:, :] order(C), float64[:, :, :] order(C), float64[:, :, :] order(C))  # noqa: E501
