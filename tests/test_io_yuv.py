@@ -454,3 +454,32 @@ def test_yuv_integer_kernel_on_every_8bit_code_triple(backend, color_range):
     for y0, y, ref in frames:
         got = _to_rgb_kernel(y, u, v, _levels(color_range, 8), 8, 1, 1, backend)
         np.testing.assert_array_equal(got, ref, err_msg=f"Y = {y0}..{y0 + 15}")
+
+
+@pytest.mark.parametrize("color_range", ["limited", "full"])
+def test_yuv_integer_chroma_form_equals_the_float_tables(backend, color_range):
+    # chroma_k8's int32 multiply-add-shift form of each chroma sample's K (red by Cr, blue by
+    # Cb, green by the pair) and its near-tie flags, against the tables that _yuv_tables makes
+    # from the float arithmetic (floor(q c), the 1e-6 tie test): every code and every pair,
+    # with the literal-stride branch (fx = 2) and the general one (fx = 1)
+    from mvt._kernels import load
+    from mvt.io.yuv import _levels, _yuv_tables
+
+    kern = load("_colour", backend)
+    _, (_, kp, k_cr, k_pair, k_cb, tie) = _yuv_tables(_levels(color_range, 8))
+    k_pair, tie = k_pair.reshape(256, 256), tie.reshape(256, 256)
+    assert tie.any() == (color_range == "full")   # full range has ties (Cb = 3), limited none
+    codes = np.arange(256, dtype=np.uint8)
+    for fx in (1, 2):
+        xs = [np.full(256 * fx, -1, np.int32) for _ in range(3)]
+        for cb in range(256):
+            n = kern.chroma_k8(np.full(256, cb, np.uint8), codes, kp, *xs, fx)
+            for x, want in zip(xs, (k_cr, k_pair[cb], np.full(256, k_cb[cb])), strict=True):
+                for o in range(fx):
+                    np.testing.assert_array_equal(x[o::fx], want, err_msg=f"Cb = {cb}")
+            assert n == int(tie[cb].sum()), f"Cb = {cb}"
+            if fx == 1 and 0 < n < 256:   # which samples: one at a time
+                one = [np.zeros(1, np.int32) for _ in range(3)]
+                flags = [kern.chroma_k8(np.array([cb], np.uint8), codes[cr:cr + 1], kp, *one, 1)
+                         for cr in range(256)]
+                np.testing.assert_array_equal(flags, tie[cb], err_msg=f"Cb = {cb}")

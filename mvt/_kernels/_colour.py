@@ -1,7 +1,7 @@
 """Colour kernels: a 3x3 matrix applied to every row of an (N, 3) array (rgb2xyz), a
 homography applied to points (homtrans) and BT.601 Y'CbCr to RGB with chroma replication
 (yuv2rgb2): from tables of each code's term (yuv_rgb, 9 to 16 bits), and for 8-bit codes in
-integer arithmetic with the same results (yuv_rgb8).
+integer arithmetic with the same results (yuv_rgb8, its chroma terms from chroma_k8).
 
 NumPy's ``rgb @ M.T`` on an ``(H, W, 3)`` image is a batch of tiny matrix products and several
 times slower than one pass over the pixels; this is that pass. The other two are one pass each
@@ -90,8 +90,68 @@ def yuv_rgb(y, u, v, luma, r_v, g_u, g_v, b_u, fy, fx, top, out):
                 out[i, 3 * j + 2] = min(max(b, 0), itop)
 
 
-#pythran export yuv_rgb8(uint8[:, :] order(C), uint8[:, :] order(C), uint8[:, :] order(C), float64[:], float64[:], float64[:], float64[:], float64[:], int32[:], int32[:], int32[:], uint8[:], int, int, int, uint8[:, :] order(C))  # noqa: E501
-def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, k_cr, k_pair, k_cb, tie, a0, fy, fx, out):
+#pythran export chroma_k8(uint8[:], uint8[:], int32[:], int32[:], int32[:], int32[:], int)
+def chroma_k8(ur, vr, kp, xr, xg, xb, fx):
+    """The ``K`` of :func:`yuv_rgb8` for one row of chroma codes ``ur`` (Cb), ``vr`` (Cr), each
+    written ``fx`` times into ``xr``, ``xg``, ``xb`` (red, green, blue; ``fx`` times the row's
+    length); returns how many of the samples are near ties (see :func:`yuv_rgb8`).
+
+    With ``d = code - 128``, a channel's ``floor(q c)`` is ``m = I d + ((F d + B) >> 23)``
+    (green: ``Iu du + Iv dv + ((Fu du + Fv dv + B) >> 23)``), ``K = kq m + kc``; ``kp`` holds
+    ``[Ir, Fr, Br, Ib, Fb, Bb, Igu, Igv, Fgu, Fgv, Bg, kq, kc, w]``, which the wrapper found for
+    its levels and the tests compare with the float arithmetic on every code and pair. A
+    sample is a near tie where some channel's ``F d + B`` lies within ``w`` of a multiple of
+    ``2**23`` (``w = 0``: none). Every product and sum fits in int32 (the wrapper's bounds), so
+    gcc vectorises the loop over 8 samples at a time where the table look-ups it replaces stayed
+    scalar (1024x1024 4:2:0, AVX2: 0.34 -> 0.19 ms for the 512 chroma rows)."""
+    c128 = np.int32(128)
+    ir, fr, br = np.int32(kp[0]), np.int32(kp[1]), np.int32(kp[2])
+    ib, fb, bb = np.int32(kp[3]), np.int32(kp[4]), np.int32(kp[5])
+    igu, igv = np.int32(kp[6]), np.int32(kp[7])
+    fgu, fgv, bg = np.int32(kp[8]), np.int32(kp[9]), np.int32(kp[10])
+    kq, kc = np.int32(kp[11]), np.int32(kp[12])
+    w = np.int32(kp[13])
+    s = np.int32(23)
+    wc = ur.shape[0]
+    if fx == 2:   # literal strides: gcc stores each pair as one 64-bit word
+        for cj in range(wc):
+            cb = np.int32(ur[cj]) - c128
+            cr = np.int32(vr[cj]) - c128
+            kr = kq * (ir * cr + ((fr * cr + br) >> s)) + kc
+            kg = kq * (igu * cb + igv * cr + ((fgu * cb + fgv * cr + bg) >> s)) + kc
+            kb = kq * (ib * cb + ((fb * cb + bb) >> s)) + kc
+            xr[2 * cj] = kr
+            xr[2 * cj + 1] = kr
+            xg[2 * cj] = kg
+            xg[2 * cj + 1] = kg
+            xb[2 * cj] = kb
+            xb[2 * cj + 1] = kb
+    else:
+        for cj in range(wc):
+            cb = np.int32(ur[cj]) - c128
+            cr = np.int32(vr[cj]) - c128
+            kr = kq * (ir * cr + ((fr * cr + br) >> s)) + kc
+            kg = kq * (igu * cb + igv * cr + ((fgu * cb + fgv * cr + bg) >> s)) + kc
+            kb = kq * (ib * cb + ((fb * cb + bb) >> s)) + kc
+            for j in range(cj * fx, cj * fx + fx):
+                xr[j] = kr
+                xg[j] = kg
+                xb[j] = kb
+    ties = 0
+    if w > 0:   # a loop of its own: limited range has no ties, and pays nothing for them
+        mask = np.int32(8388607)
+        w2 = w + w
+        for cj in range(wc):
+            cb = np.int32(ur[cj]) - c128
+            cr = np.int32(vr[cj]) - c128
+            ties += np.int32((((fr * cr + br + w) & mask) < w2)
+                             | (((fgu * cb + fgv * cr + bg + w) & mask) < w2)
+                             | (((fb * cb + bb + w) & mask) < w2))
+    return ties
+
+
+#pythran export yuv_rgb8(uint8[:, :] order(C), uint8[:, :] order(C), uint8[:, :] order(C), float64[:], float64[:], float64[:], float64[:], float64[:], int32[:], int, int, int, uint8[:, :] order(C))  # noqa: E501
+def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, kp, a0, fy, fx, out):
     """:func:`yuv_rgb` for 8-bit codes, in integers: the same results (tested on every
     ``(Y, Cb, Cr)``), without a table look-up per pixel, which gcc does not vectorise.
 
@@ -99,14 +159,14 @@ def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, k_cr, k_pair, k_cb, tie, a0, fy,
     lowest terms (85/73 limited, 1/1 full) and ``c = 0.5 + top * t`` with ``t`` the chroma
     term (red ``r_cr (Cr - c0) / cs``). As ``p (Y - y0)`` is an integer, that is ``floor((p
     (Y - y0) + m) / q)`` with ``m = floor(q c)``, computed here as ``(A Y + K) >> 20`` with
-    ``A = a0 = 2**20 p / q`` and ``K = 2**20 (m + 0.5 - p y0) / q`` rounded: their error, at
-    most 129 / 2**20, is below the distance ``0.5 / q`` of ``(p (Y - y0) + m + 0.5) / q`` from
-    the integers. The wrapper's tables hold each code's ``K`` (``k_cr[Cr]`` red, ``k_cb[Cb]``
-    blue, ``k_pair[256 Cb + Cr]`` green, which depends on both) and the pairs ``tie[256 Cb +
-    Cr]`` where ``q c`` of some channel lies within 1e-6 of an integer (a tie, or nearly: then
-    the float arithmetic's rounding decides): their pixels are recomputed from the float
-    tables, as :func:`yuv_rgb` does. Per chroma sample that is four look-ups, where computing
-    ``K`` took 3 floors and 20 float operations (1024x1024 4:2:0 1.39 -> 0.98 ms)."""
+    ``A = a0 = round(2**20 p / q)`` and ``K = kq m + kc``, ``kq = round(2**20 / q)``, ``kc =
+    round(2**20 (0.5 - p y0) / q)``: their error against ``2**20 (p (Y - y0) + m + 0.5) / q``,
+    at most ``255 |A - 2**20 p / q| + |m| |kq - 2**20 / q| + 0.5`` (limited: 88 + 1031 + 0.5;
+    full: 0.5), is below ``2**20 * 0.5 / q`` (7182; 524288), the distance of that point from the
+    integer multiples of ``2**20``. :func:`chroma_k8` computes each chroma sample's ``K`` and
+    counts the samples where ``q c`` of some channel lies within 1e-6 of an integer (a tie, or
+    nearly: then the float arithmetic's rounding decides, full range only): their pixels are
+    recomputed from the float tables, as :func:`yuv_rgb` does."""
     a = np.int32(a0)
     rows = y.shape[0]
     cols = y.shape[1]
@@ -118,38 +178,8 @@ def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, k_cr, k_pair, k_cb, tie, a0, fy,
     xb = np.zeros(wc * fx, np.int32)
     ties = 0
     for i in range(rows):
-        if i % fy == 0:
-            ur = u[i // fy]   # rows as 1-D views: with v[ci, cj] beside u[ci, cj], gcc
-            vr = v[i // fy]   # found "control flow in loop" and did not vectorise it
-            ties = 0
-            if fx == 2:   # literal strides: gcc stores each pair as one 64-bit word
-                for cj in range(wc):
-                    cb = max(int(ur[cj]), 0)
-                    cr = max(int(vr[cj]), 0)
-                    pair = 256 * cb + cr
-                    kr = k_cr[cr]
-                    kg = k_pair[pair]
-                    kb = k_cb[cb]
-                    xr[2 * cj] = kr
-                    xr[2 * cj + 1] = kr
-                    xg[2 * cj] = kg
-                    xg[2 * cj + 1] = kg
-                    xb[2 * cj] = kb
-                    xb[2 * cj + 1] = kb
-                    ties += np.int32(tie[pair])
-            else:
-                for cj in range(wc):
-                    cb = max(int(ur[cj]), 0)
-                    cr = max(int(vr[cj]), 0)
-                    pair = 256 * cb + cr
-                    kr = k_cr[cr]
-                    kg = k_pair[pair]
-                    kb = k_cb[cb]
-                    for j in range(cj * fx, cj * fx + fx):
-                        xr[j] = kr
-                        xg[j] = kg
-                        xb[j] = kb
-                    ties += np.int32(tie[pair])
+        if i % fy == 0:   # rows as 1-D views: with v[ci, cj] beside u[ci, cj], gcc found
+            ties = chroma_k8(u[i // fy], v[i // fy], kp, xr, xg, xb, fx)  # "control flow"
         for j in range(cols):
             ay = a * np.int32(y[i, j])
             out[i, 3 * j] = min(max((ay + xr[j]) >> 20, zero), hi)
@@ -157,10 +187,18 @@ def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, k_cr, k_pair, k_cb, tie, a0, fy,
             out[i, 3 * j + 2] = min(max((ay + xb[j]) >> 20, zero), hi)
         if ties > 0:
             ci = max(i // fy, 0)
+            c128 = np.int32(128)
+            mask = np.int32(8388607)
+            w = np.int32(kp[13])
             for cj in range(wc):
                 cu = u[ci, cj]
                 cv = v[ci, cj]
-                if tie[256 * int(cu) + int(cv)] != 0:
+                cb = np.int32(cu) - c128
+                cr = np.int32(cv) - c128
+                if ((((np.int32(kp[1]) * cr + np.int32(kp[2]) + w) & mask) < w + w)
+                        or (((np.int32(kp[8]) * cb + np.int32(kp[9]) * cr + np.int32(kp[10]) + w)
+                             & mask) < w + w)
+                        or (((np.int32(kp[4]) * cb + np.int32(kp[5]) + w) & mask) < w + w)):
                     for j in range(cj * fx, min(cj * fx + fx, cols)):
                         lum = luma[y[i, j]]
                         r = int((lum + r_v[cv]) * 255.0 + 0.5)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["apply3x3", "homtrans", "yuv_rgb", "yuv_rgb8"]
+__all__ = ["apply3x3", "chroma_k8", "homtrans", "yuv_rgb", "yuv_rgb8"]
 
 _BLOCK = 32768
 
@@ -64,22 +64,45 @@ def yuv_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: 
         rgb[..., c] = plane
 
 
+def _k8_terms(cb: np.ndarray, cr: np.ndarray, kp: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``K`` of red, green, blue and the near-tie flags of chroma codes ``cb``, ``cr``: the
+    integer form of ``_colour.chroma_k8``, here in int64 (the kernel's int32 never overflows,
+    so the results are the same)."""
+    ir, fr, br, ib, fb, bb, igu, igv, fgu, fgv, bg, kq, kc, w = (int(k) for k in kp)
+    db = cb.astype(np.int64) - 128
+    dr = cr.astype(np.int64) - 128
+    tr, tg, tb = fr * dr + br, fgu * db + fgv * dr + bg, fb * db + bb
+    mask = (1 << 23) - 1
+    near = np.zeros(db.shape, bool)
+    if w > 0:
+        for t in (tr, tg, tb):
+            near |= ((t + w) & mask) < 2 * w
+    return (kq * (ir * dr + (tr >> 23)) + kc, kq * (igu * db + igv * dr + (tg >> 23)) + kc,
+            kq * (ib * db + (tb >> 23)) + kc, near)
+
+
+def chroma_k8(ur: np.ndarray, vr: np.ndarray, kp: np.ndarray, xr: np.ndarray, xg: np.ndarray,
+              xb: np.ndarray, fx: int) -> int:
+    """``K`` of one chroma row, each repeated ``fx`` times into ``xr``, ``xg``, ``xb``; returns
+    the count of near ties (``_colour.chroma_k8``)."""
+    *ks, near = _k8_terms(ur, vr, kp)
+    for x, k in zip((xr, xg, xb), ks, strict=True):
+        x[:] = np.repeat(k, fx)
+    return int(np.count_nonzero(near))
+
+
 def yuv_rgb8(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: np.ndarray,
-             g_u: np.ndarray, g_v: np.ndarray, b_u: np.ndarray, k_cr: np.ndarray,
-             k_pair: np.ndarray, k_cb: np.ndarray, tie: np.ndarray, a0: int, fy: int, fx: int,
-             out: np.ndarray) -> None:
+             g_u: np.ndarray, g_v: np.ndarray, b_u: np.ndarray, kp: np.ndarray, a0: int, fy: int,
+             fx: int, out: np.ndarray) -> None:
     """:func:`yuv_rgb` for 8-bit codes in the kernel's integer arithmetic (its docstring says
-    why the results are the same): per chroma sample ``K`` from the tables (``k_cr[Cr]``,
-    ``k_pair[256 Cb + Cr]``, ``k_cb[Cb]``), per pixel ``(A Y + K) >> 20`` clipped to 0..255;
-    the samples flagged in ``tie`` recomputed from the float tables."""
-    a = np.int32(a0)
+    why the results are the same): per chroma sample ``K`` from the integer form ``kp``
+    (:func:`_k8_terms`), per pixel ``(A Y + K) >> 20`` clipped to 0..255; the near ties
+    recomputed from the float tables."""
     top = 255.0
     rows, cols = y.shape
-    pair = 256 * u.astype(np.intp) + v
-    ks = [np.repeat(np.repeat(k, fy, axis=0), fx, axis=1)[:rows, :cols]
-          for k in (k_cr[v], k_pair[pair], k_cb[u])]
-    near = tie[pair]
-    ay = a * y.astype(np.int32)
+    *kk, near = _k8_terms(u, v, kp)
+    ks = [np.repeat(np.repeat(k, fy, axis=0), fx, axis=1)[:rows, :cols] for k in kk]
+    ay = int(a0) * y.astype(np.int64)
     rgb = out.reshape(rows, cols, 3)
     for c, k in enumerate(ks):
         rgb[..., c] = np.clip((ay + k) >> 20, 0, 255)
