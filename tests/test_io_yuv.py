@@ -461,7 +461,8 @@ def test_yuv_integer_chroma_form_equals_the_float_tables(backend, color_range):
     # chroma_k8's int32 multiply-add-shift form of each chroma sample's K (red by Cr, blue by
     # Cb, green by the pair) and its near-tie flags, against the tables that _yuv_tables makes
     # from the float arithmetic (floor(q c), the 1e-6 tie test): every code and every pair,
-    # with the literal-stride branch (fx = 2) and the general one (fx = 1)
+    # with the literal-stride branch (fx = 2) and the general one (fx = 1). Every K is a
+    # uint16 (yuv_rgb8's luma arithmetic needs P Y + K < 2**16)
     from mvt._kernels import load
     from mvt.io.yuv import _levels, _yuv_tables
 
@@ -469,9 +470,11 @@ def test_yuv_integer_chroma_form_equals_the_float_tables(backend, color_range):
     _, (_, kp, k_cr, k_pair, k_cb, tie) = _yuv_tables(_levels(color_range, 8))
     k_pair, tie = k_pair.reshape(256, 256), tie.reshape(256, 256)
     assert tie.any() == (color_range == "full")   # full range has ties (Cb = 3), limited none
+    assert 0 <= min(k_cr.min(), k_pair.min(), k_cb.min())
+    assert int(kp[14]) * 255 + max(k_cr.max(), k_pair.max(), k_cb.max()) < 1 << 16
     codes = np.arange(256, dtype=np.uint8)
     for fx in (1, 2):
-        xs = [np.full(256 * fx, -1, np.int32) for _ in range(3)]
+        xs = [np.full(256 * fx, 65535, np.uint16) for _ in range(3)]
         for cb in range(256):
             n = kern.chroma_k8(np.full(256, cb, np.uint8), codes, kp, *xs, fx)
             for x, want in zip(xs, (k_cr, k_pair[cb], np.full(256, k_cb[cb])), strict=True):
@@ -479,7 +482,7 @@ def test_yuv_integer_chroma_form_equals_the_float_tables(backend, color_range):
                     np.testing.assert_array_equal(x[o::fx], want, err_msg=f"Cb = {cb}")
             assert n == int(tie[cb].sum()), f"Cb = {cb}"
             if fx == 1 and 0 < n < 256:   # which samples: one at a time
-                one = [np.zeros(1, np.int32) for _ in range(3)]
+                one = [np.zeros(1, np.uint16) for _ in range(3)]
                 flags = [kern.chroma_k8(np.array([cb], np.uint8), codes[cr:cr + 1], kp, *one, 1)
                          for cr in range(256)]
                 np.testing.assert_array_equal(flags, tie[cb], err_msg=f"Cb = {cb}")

@@ -12,7 +12,8 @@ Where ``q c`` lies within 1e-6 of an integer (a near tie, full range only) ``F d
 within ``W`` of the multiple of ``2**23`` on the same side, and everywhere else at least ``W``
 from it, so that the kernel's test of ``F d + B`` finds exactly the ties. ``W = 128``: below
 about 94 no integer ``F`` puts both of full range's blue ties (Cb = 3 and 253, ``1.772 d + 0.5``
-exactly -221 and 222) within ``W``. ``K = kq m + kc`` (the ``yuv_rgb8`` docstring's bound).
+exactly -221 and 222) within ``W``. The luma side (``K = kq m + kc``, ``P``, ``k0``, ``mh``)
+is exact integer arithmetic, checked here on every value it can take.
 """
 
 from __future__ import annotations
@@ -72,8 +73,9 @@ def _fit(lo, hi, ds, coefs, span):
     return None if best is None else (best[1], best[2])
 
 
-def int_form(color_range: str) -> tuple[int, ...]:
-    """``(Ir, Fr, Br, Ib, Fb, Bb, Igu, Igv, Fgu, Fgv, Bg, kq, kc, w)`` for ``color_range``."""
+def int_form(color_range: str) -> tuple[tuple[int, ...], int]:
+    """``(Ir, Fr, Br, Ib, Fb, Bb, Igu, Igv, Fgu, Fgv, Bg, kq, kc, w, P, k0)`` and ``mh`` for
+    ``color_range`` (``_colour.yuv_rgb8`` says what they are)."""
     levels = _levels(color_range, 8)
     p, q, (ar, agu, agv, ab), ((mr, nr, lr), (mg, ng, lg), (mb, nb, lb)) = _floors(levels)
     w = W if (nr.any() or ng.any() or nb.any()) else 0
@@ -87,9 +89,17 @@ def int_form(color_range: str) -> tuple[int, ...]:
     iu, iv = int(round(agu)), int(round(agv))
     (fu, fv), bg = _fit(*_bounds(mg, iu * du + iv * dv, ng, lg, w), [du, dv],
                         [agu - iu, agv - iv], 24)
-    y0 = levels[0]
-    kq, kc = round(2**20 / q), round(2**20 * (0.5 - p * y0) / q)
-    return tuple(parts + [iu, iv, fu, fv, bg, kq, kc, w])
+    # the luma side: x = s (p (Y - y0) + m + q k0) + h, floor(x mh / 2**22) = floor(n / q) + k0
+    y0 = int(levels[0])
+    s, h, mh = (64, 32, 65535) if q == 1 else (1, 0, -(-(1 << 22) // q))
+    m_lo = min(mr.min(), mg.min(), mb.min())
+    m_hi = max(mr.max(), mg.max(), mb.max())
+    k0 = -(-(p * y0 - int(m_lo)) // q)
+    n = np.arange(0, p * (255 - y0) + int(m_hi) + q * k0 + 1)
+    x = s * n + h
+    assert x.max() < 1 << 16 and ((x * mh) >> 22 == n // q).all(), color_range
+    kq, kc = s, s * (q * k0 - p * y0) + h
+    return tuple(parts + [iu, iv, fu, fv, bg, kq, kc, w, p * s, k0]), mh
 
 
 def main(argv: list[str]) -> int:
@@ -97,7 +107,7 @@ def main(argv: list[str]) -> int:
 
     found = {_levels(c, 8): int_form(c) for c in ("limited", "full")}
     if "--check" in argv:
-        ok = found == {k: tuple(v) for k, v in _YUV8_INT.items()}
+        ok = found == _YUV8_INT
         print("yuv_int_form: _YUV8_INT is " + ("up to date" if ok else "NOT what is found here"))
         return 0 if ok else 1
     for levels, kp in found.items():

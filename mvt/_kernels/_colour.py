@@ -90,19 +90,19 @@ def yuv_rgb(y, u, v, luma, r_v, g_u, g_v, b_u, fy, fx, top, out):
                 out[i, 3 * j + 2] = min(max(b, 0), itop)
 
 
-#pythran export chroma_k8(uint8[:], uint8[:], int32[:], int32[:], int32[:], int32[:], int)
+#pythran export chroma_k8(uint8[:], uint8[:], int32[:], uint16[:], uint16[:], uint16[:], int)
 def chroma_k8(ur, vr, kp, xr, xg, xb, fx):
-    """The ``K`` of :func:`yuv_rgb8` for one row of chroma codes ``ur`` (Cb), ``vr`` (Cr), each
-    written ``fx`` times into ``xr``, ``xg``, ``xb`` (red, green, blue; ``fx`` times the row's
-    length); returns how many of the samples are near ties (see :func:`yuv_rgb8`).
+    """The chroma term ``K`` of :func:`yuv_rgb8` for one row of codes ``ur`` (Cb), ``vr`` (Cr),
+    each written ``fx`` times into ``xr``, ``xg``, ``xb`` (red, green, blue; ``fx`` times the
+    row's length); returns how many of the samples are near ties (see :func:`yuv_rgb8`).
 
-    With ``d = code - 128``, a channel's ``floor(q c)`` is ``m = I d + ((F d + B) >> 23)``
-    (green: ``Iu du + Iv dv + ((Fu du + Fv dv + B) >> 23)``), ``K = kq m + kc``; ``kp`` holds
-    ``[Ir, Fr, Br, Ib, Fb, Bb, Igu, Igv, Fgu, Fgv, Bg, kq, kc, w]``, which the wrapper found for
-    its levels and the tests compare with the float arithmetic on every code and pair. A
-    sample is a near tie where some channel's ``F d + B`` lies within ``w`` of a multiple of
-    ``2**23`` (``w = 0``: none). Every product and sum fits in int32 (the wrapper's bounds), so
-    gcc vectorises the loop over 8 samples at a time where the table look-ups it replaces stayed
+    With ``d = code - 128``, a channel's ``m = floor(q c)`` is ``I d + ((F d + B) >> 23)``
+    (green: ``Iu du + Iv dv + ((Fu du + Fv dv + B) >> 23)``) and ``K = kq m + kc``; ``kp`` holds
+    ``[Ir, Fr, Br, Ib, Fb, Bb, Igu, Igv, Fgu, Fgv, Bg, kq, kc, w, P, k0]``, which the wrapper
+    found for its levels and the tests compare with the float arithmetic on every code and
+    pair. A sample is a near tie where some channel's ``F d + B`` lies within ``w`` of a
+    multiple of ``2**23`` (``w = 0``: none). Every product and sum fits in int32, so gcc
+    vectorises the loop over 8 samples at a time, where the table look-ups it replaces stayed
     scalar (1024x1024 4:2:0, AVX2: 0.34 -> 0.19 ms for the 512 chroma rows)."""
     c128 = np.int32(128)
     ir, fr, br = np.int32(kp[0]), np.int32(kp[1]), np.int32(kp[2])
@@ -113,13 +113,13 @@ def chroma_k8(ur, vr, kp, xr, xg, xb, fx):
     w = np.int32(kp[13])
     s = np.int32(23)
     wc = ur.shape[0]
-    if fx == 2:   # literal strides: gcc stores each pair as one 64-bit word
+    if fx == 2:   # literal strides: gcc stores each pair as one word
         for cj in range(wc):
             cb = np.int32(ur[cj]) - c128
             cr = np.int32(vr[cj]) - c128
-            kr = kq * (ir * cr + ((fr * cr + br) >> s)) + kc
-            kg = kq * (igu * cb + igv * cr + ((fgu * cb + fgv * cr + bg) >> s)) + kc
-            kb = kq * (ib * cb + ((fb * cb + bb) >> s)) + kc
+            kr = np.uint16(kq * (ir * cr + ((fr * cr + br) >> s)) + kc)
+            kg = np.uint16(kq * (igu * cb + igv * cr + ((fgu * cb + fgv * cr + bg) >> s)) + kc)
+            kb = np.uint16(kq * (ib * cb + ((fb * cb + bb) >> s)) + kc)
             xr[2 * cj] = kr
             xr[2 * cj + 1] = kr
             xg[2 * cj] = kg
@@ -130,9 +130,9 @@ def chroma_k8(ur, vr, kp, xr, xg, xb, fx):
         for cj in range(wc):
             cb = np.int32(ur[cj]) - c128
             cr = np.int32(vr[cj]) - c128
-            kr = kq * (ir * cr + ((fr * cr + br) >> s)) + kc
-            kg = kq * (igu * cb + igv * cr + ((fgu * cb + fgv * cr + bg) >> s)) + kc
-            kb = kq * (ib * cb + ((fb * cb + bb) >> s)) + kc
+            kr = np.uint16(kq * (ir * cr + ((fr * cr + br) >> s)) + kc)
+            kg = np.uint16(kq * (igu * cb + igv * cr + ((fgu * cb + fgv * cr + bg) >> s)) + kc)
+            kb = np.uint16(kq * (ib * cb + ((fb * cb + bb) >> s)) + kc)
             for j in range(cj * fx, cj * fx + fx):
                 xr[j] = kr
                 xg[j] = kg
@@ -151,40 +151,62 @@ def chroma_k8(ur, vr, kp, xr, xg, xb, fx):
 
 
 #pythran export yuv_rgb8(uint8[:, :] order(C), uint8[:, :] order(C), uint8[:, :] order(C), float64[:], float64[:], float64[:], float64[:], float64[:], int32[:], int, int, int, uint8[:, :] order(C))  # noqa: E501
-def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, kp, a0, fy, fx, out):
-    """:func:`yuv_rgb` for 8-bit codes, in integers: the same results (tested on every
-    ``(Y, Cb, Cr)``), without a table look-up per pixel, which gcc does not vectorise.
+def yuv_rgb8(y, u, v, luma, r_v, g_u, g_v, b_u, kp, mh, fy, fx, out):
+    """:func:`yuv_rgb` for 8-bit codes, in exact 16-bit integer arithmetic: the same results
+    (tested on every ``(Y, Cb, Cr)``), without a table look-up per pixel, which gcc does not
+    vectorise.
 
     A channel of :func:`yuv_rgb` is ``floor(p (Y - y0) / q + c)``: ``p / q = top / ys`` in
     lowest terms (85/73 limited, 1/1 full) and ``c = 0.5 + top * t`` with ``t`` the chroma
     term (red ``r_cr (Cr - c0) / cs``). As ``p (Y - y0)`` is an integer, that is ``floor((p
-    (Y - y0) + m) / q)`` with ``m = floor(q c)``, computed here as ``(A Y + K) >> 20`` with
-    ``A = a0 = round(2**20 p / q)`` and ``K = kq m + kc``, ``kq = round(2**20 / q)``, ``kc =
-    round(2**20 (0.5 - p y0) / q)``: their error against ``2**20 (p (Y - y0) + m + 0.5) / q``,
-    at most ``255 |A - 2**20 p / q| + |m| |kq - 2**20 / q| + 0.5`` (limited: 88 + 1031 + 0.5;
-    full: 0.5), is below ``2**20 * 0.5 / q`` (7182; 524288), the distance of that point from the
-    integer multiples of ``2**20``. :func:`chroma_k8` computes each chroma sample's ``K`` and
-    counts the samples where ``q c`` of some channel lies within 1e-6 of an integer (a tie, or
-    nearly: then the float arithmetic's rounding decides, full range only): their pixels are
-    recomputed from the float tables, as :func:`yuv_rgb` does."""
-    a = np.int32(a0)
+    (Y - y0) + m) / q)`` with ``m = floor(q c)``. With a scale ``s`` and an offset ``k0`` that
+    make it non-negative, ``x = P Y + K`` (``P = p s``, ``K = s (m - p y0 + q k0) + h`` from
+    :func:`chroma_k8`) is below 2**16, and ``floor(x mh / 2**22) - k0`` is the channel:
+    limited ``s = 1, h = 0, mh = ceil(2**22 / 73) = 57457`` (exact for every ``x < 73584``),
+    full ``s = 64, h = 32, mh = 65535``. ``(x mh) >> 16`` is one ``vpmulhuw`` (gcc finds it only
+    when ``mh`` comes from an int argument, not from ``kp``); clipping it to ``64 k0 .. 64 (k0 +
+    255) + 63`` before the last shift by 6 clips the channel to 0..255. Near ties (``q c`` of
+    some channel within 1e-6 of an integer, full range only: then the float arithmetic's
+    rounding decides) are recomputed from the float tables, as :func:`yuv_rgb` does.
+    Each row's channels go to planar rows, then interleaved into ``out``: one loop doing both
+    stays scalar in the SSE2 build. 1024x1024 4:2:0: AVX2 0.85 -> 0.57 ms, SSE2 3.2 -> 1.65
+    (int32 ``(A Y + K) >> 20``, one loop, before)."""
+    pm = np.uint16(kp[14])
+    mul = np.uint16(mh)
+    k0 = np.uint16(kp[15])
+    lo = np.uint16(kp[15] * 64)
+    hv = np.uint16(kp[15] * 64 + 255 * 64 + 63)
+    six = np.uint16(6)
+    s16 = np.uint32(16)
     rows = y.shape[0]
     cols = y.shape[1]
     wc = u.shape[1]
-    zero = np.int32(0)
-    hi = np.int32(255)
-    xr = np.zeros(wc * fx, np.int32)      # K of each luma column of the current chroma row
-    xg = np.zeros(wc * fx, np.int32)
-    xb = np.zeros(wc * fx, np.int32)
+    xr = np.zeros(wc * fx, np.uint16)      # K of each luma column of the current chroma row
+    xg = np.zeros(wc * fx, np.uint16)
+    xb = np.zeros(wc * fx, np.uint16)
+    rr = np.zeros(cols, np.uint8)         # the current row's channels
+    gg = np.zeros(cols, np.uint8)
+    bb = np.zeros(cols, np.uint8)
     ties = 0
     for i in range(rows):
         if i % fy == 0:   # rows as 1-D views: with v[ci, cj] beside u[ci, cj], gcc found
             ties = chroma_k8(u[i // fy], v[i // fy], kp, xr, xg, xb, fx)  # "control flow"
-        for j in range(cols):
-            ay = a * np.int32(y[i, j])
-            out[i, 3 * j] = min(max((ay + xr[j]) >> 20, zero), hi)
-            out[i, 3 * j + 1] = min(max((ay + xg[j]) >> 20, zero), hi)
-            out[i, 3 * j + 2] = min(max((ay + xb[j]) >> 20, zero), hi)
+        for j in range(cols):   # planar rows first: SSE2 vectorises this loop too
+            py = pm * np.uint16(y[i, j])
+            vr = min(max(np.uint16((np.uint32(np.uint16(py + xr[j])) * np.uint32(mul)) >> s16),
+                         lo), hv)
+            vg = min(max(np.uint16((np.uint32(np.uint16(py + xg[j])) * np.uint32(mul)) >> s16),
+                         lo), hv)
+            vb = min(max(np.uint16((np.uint32(np.uint16(py + xb[j])) * np.uint32(mul)) >> s16),
+                         lo), hv)
+            rr[j] = (vr >> six) - k0
+            gg[j] = (vg >> six) - k0
+            bb[j] = (vb >> six) - k0
+        o = out[i]
+        for j in range(cols):   # then interleaved (vpshufb in the AVX2 build)
+            o[3 * j] = rr[j]
+            o[3 * j + 1] = gg[j]
+            o[3 * j + 2] = bb[j]
         if ties > 0:
             ci = max(i // fy, 0)
             c128 = np.int32(128)

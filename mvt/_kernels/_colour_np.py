@@ -65,10 +65,10 @@ def yuv_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: 
 
 
 def _k8_terms(cb: np.ndarray, cr: np.ndarray, kp: np.ndarray) -> tuple[np.ndarray, ...]:
-    """``K`` of red, green, blue and the near-tie flags of chroma codes ``cb``, ``cr``: the
-    integer form of ``_colour.chroma_k8``, here in int64 (the kernel's int32 never overflows,
-    so the results are the same)."""
-    ir, fr, br, ib, fb, bb, igu, igv, fgu, fgv, bg, kq, kc, w = (int(k) for k in kp)
+    """The chroma terms ``K`` of red, green, blue and the near-tie flags of chroma codes ``cb``,
+    ``cr``: the integer form of ``_colour.chroma_k8``, here in int64 (the kernel's int32 never
+    overflows, so the results are the same)."""
+    ir, fr, br, ib, fb, bb, igu, igv, fgu, fgv, bg, kq, kc, w = (int(k) for k in kp[:14])
     db = cb.astype(np.int64) - 128
     dr = cr.astype(np.int64) - 128
     tr, tg, tb = fr * dr + br, fgu * db + fgv * dr + bg, fb * db + bb
@@ -92,20 +92,21 @@ def chroma_k8(ur: np.ndarray, vr: np.ndarray, kp: np.ndarray, xr: np.ndarray, xg
 
 
 def yuv_rgb8(y: np.ndarray, u: np.ndarray, v: np.ndarray, luma: np.ndarray, r_v: np.ndarray,
-             g_u: np.ndarray, g_v: np.ndarray, b_u: np.ndarray, kp: np.ndarray, a0: int, fy: int,
+             g_u: np.ndarray, g_v: np.ndarray, b_u: np.ndarray, kp: np.ndarray, mh: int, fy: int,
              fx: int, out: np.ndarray) -> None:
     """:func:`yuv_rgb` for 8-bit codes in the kernel's integer arithmetic (its docstring says
     why the results are the same): per chroma sample ``K`` from the integer form ``kp``
-    (:func:`_k8_terms`), per pixel ``(A Y + K) >> 20`` clipped to 0..255; the near ties
-    recomputed from the float tables."""
+    (:func:`_k8_terms`), per pixel ``x = P Y + K``, ``(x mh) >> 22`` minus ``k0`` clipped to
+    0..255; the near ties recomputed from the float tables."""
     top = 255.0
     rows, cols = y.shape
     *kk, near = _k8_terms(u, v, kp)
+    pm, k0 = int(kp[14]), int(kp[15])
     ks = [np.repeat(np.repeat(k, fy, axis=0), fx, axis=1)[:rows, :cols] for k in kk]
-    ay = int(a0) * y.astype(np.int64)
+    py = pm * y.astype(np.int64)
     rgb = out.reshape(rows, cols, 3)
     for c, k in enumerate(ks):
-        rgb[..., c] = np.clip((ay + k) >> 20, 0, 255)
+        rgb[..., c] = np.clip((((py + k) * int(mh)) >> 22) - k0, 0, 255)
     ti, tj = np.nonzero(near)
     if ti.size:   # near ties: the table arithmetic of yuv_rgb on the pixels they cover
         mask = np.zeros(u.shape, bool)

@@ -501,17 +501,19 @@ def _codes(p: np.ndarray, top: int) -> bool:
 _YUV_NS = 6.0
 
 
-# The integer form of _colour.chroma_k8 for the two 8-bit level sets (``(y0, ys, c0, cs, top)``
-# of _levels): ``[Ir, Fr, Br, Ib, Fb, Bb, Igu, Igv, Fgu, Fgv, Bg, kq, kc, w]``, found by
-# tools/yuv_int_form.py (integer linear programs over all 256 codes and 65536 pairs: each
-# channel's ``I d + ((F d + B) >> 23)`` is ``floor(q c)``, and ``F d + B`` lies within ``w`` of
-# a multiple of 2**23 exactly where ``q c`` lies within 1e-6 of an integer). The tests compare
-# it with _yuv_tables on every code and pair, every backend.
+# The integer form of _colour.yuv_rgb8 for the two 8-bit level sets (``(y0, ys, c0, cs, top)``
+# of _levels): ``[Ir, Fr, Br, Ib, Fb, Bb, Igu, Igv, Fgu, Fgv, Bg, kq, kc, w, P, k0]`` and the
+# multiplier ``mh``, found by tools/yuv_int_form.py (integer feasibility over all 256 codes and
+# 65536 pairs: each channel's ``I d + ((F d + B) >> 23)`` is ``floor(q c)``, and ``F d + B``
+# lies within ``w`` of a multiple of 2**23 exactly where ``q c`` lies within 1e-6 of an
+# integer). The tests compare it with _yuv_tables on every code and pair, every backend.
 _YUV8_INT = {
-    (16.0, 219.0, 128.0, 224.0, 255): (117, -4110856, 306184191, 147, 2163875, 306184191, -29,
-                                       -59, 3366794, -2907815, 306184191, 14364, -19527932, 0),
-    (0.0, 255.0, 128.0, 255.0, 255): (1, 3372284, 4194303, 2, -1912603, 4194367, 0, -1,
-                                      -2886829, 2397994, 4194367, 1048576, 524288, 128),
+    (16.0, 219.0, 128.0, 224.0, 255): ((117, -4110856, 306184191, 147, 2163875, 306184191, -29,
+                                        -59, 3366794, -2907815, 306184191, 1, 18861, 0, 85, 277),
+                                       57457),
+    (0.0, 255.0, 128.0, 255.0, 255): ((1, 3372284, 4194303, 2, -1912603, 4194367, 0, -1,
+                                       -2886829, 2397994, 4194367, 64, 14560, 128, 64, 227),
+                                      65535),
 }
 
 
@@ -522,14 +524,14 @@ def _yuv_tables(levels: tuple[float, float, float, float, int]) -> tuple[tuple[n
     codes; 60 us a call before they were kept), read-only.
 
     The float terms of every code (luma, red, green Cb and Cr, blue), and for 8-bit codes
-    ``(A, kp, k_cr, k_pair, k_cb, tie)``: ``A`` and the integer form ``kp`` that
+    ``(mh, kp, k_cr, k_pair, k_cb, tie)``: the integer form ``mh``, ``kp`` that
     ``_colour.yuv_rgb8`` takes, and, for the tests, what that form must give, from the float
-    arithmetic: the ``K = kq m + kc`` of ``yuv_rgb8`` (its docstring says why ``(A Y + K) >> 20``
-    is the float conversion) for each chroma code, red's from Cr, blue's from Cb, green's from
-    the pair (index ``256 Cb + Cr``), and the pairs where some channel's ``q c`` lies within 1e-6
-    of an integer, whose pixels the kernel takes from the float terms. ``q c`` is ``q / 2 + q top
-    r_cr (Cr - c0) / cs`` for red, ``q / 2 - (... g_cb (Cb - c0) + ... g_cr (Cr - c0))`` for
-    green; ``m = floor(q c)``."""
+    arithmetic: the chroma term ``K = kq m + kc`` of ``yuv_rgb8`` (its docstring says why its
+    arithmetic is the float conversion) for each chroma code, red's from Cr, blue's from Cb,
+    green's from the pair (index ``256 Cb + Cr``), and the pairs where some channel's ``q c``
+    lies within 1e-6 of an integer, whose pixels the kernel takes from the float terms. ``q c``
+    is ``q / 2 + q top r_cr (Cr - c0) / cs`` for red, ``q / 2 - (... g_cb (Cb - c0) + ... g_cr
+    (Cr - c0))`` for green; ``m = floor(q c)``."""
     y0, ys, c0, cs, top = levels
     luma = (np.arange(top + 1, dtype=np.float64) - y0) / ys
     chroma = (np.arange(top + 1, dtype=np.float64) - c0) / cs
@@ -537,8 +539,9 @@ def _yuv_tables(levels: tuple[float, float, float, float, int]) -> tuple[tuple[n
     eight: tuple[Any, ...] = ()
     if top == 255:
         gain = Fraction(int(top), int(ys))            # the luma gain in lowest terms
-        p, q = gain.numerator, gain.denominator
-        kp = np.array(_YUV8_INT[levels], np.int32)
+        q = gain.denominator
+        form, mh = _YUV8_INT[levels]
+        kp = np.array(form, np.int32)
         kq, kc = int(kp[11]), int(kp[12])
         ar, agu, agv, ab = (q * top * g / cs for g in (_R_CR, _G_CB, _G_CR, _B_CB))
         half = q / 2
@@ -554,8 +557,7 @@ def _yuv_tables(levels: tuple[float, float, float, float, int]) -> tuple[tuple[n
         k_cb, e_cb = k_of(ab * d + half)
         # each (x - m) (1 - (x - m)) is <= 1/4: one under 1e-6 makes the product < 1e-6 / 16
         tie = ((e_cr[None, :] * e_pair) * e_cb[:, None] < 6.25e-8).astype(np.uint8)
-        eight = (round(float(1 << 20) * p / q), kp, k_cr, k_pair.reshape(-1), k_cb,
-                 tie.reshape(-1))
+        eight = (mh, kp, k_cr, k_pair.reshape(-1), k_cb, tie.reshape(-1))
     for t in tables + eight[1:]:
         t.flags.writeable = False
     return tables, eight
