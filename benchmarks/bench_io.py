@@ -1,5 +1,6 @@
-"""Files and video: YUV to RGB conversion beside OpenCV (a kernel: table terms per code, one
-pass over the pixels, in threads), and reading a YUV4MPEG2 stream (no peer)."""
+"""Files and video: YUV to RGB conversion beside OpenCV (a kernel: 8-bit codes in integer
+arithmetic, one pass over the pixels; other depths from table terms per code, in threads), and
+reading a YUV4MPEG2 stream (no peer)."""
 
 from __future__ import annotations
 
