@@ -4,6 +4,8 @@ One pass over the image: for each output row, the column kernel is accumulated i
 buffer, which the row kernel then filters, so the intermediate never exceeds one row. The
 buffer has room for the row kernel's reach beyond the image (zeros, or the border values), so
 every tap of the row kernel runs over the whole output row; three taps are summed per pass.
+Without decimation the column sums of two output rows are made in the same pass, from the rows
+they share (each loaded once for both).
 
 ``out[y, x] = sum_t krow[t] * col[y, x + rr - t]`` and
 ``col[y, x] = sum_t kcol[t] * im[y + rc - t, x]`` with ``rc = len(kcol) // 2``,
@@ -13,11 +15,11 @@ columns ``0, step, 2 step, ...`` are computed (decimation for ipyramid/ishrink).
 
 ``out`` holds the output rows from ``yo0`` on (a band of the whole result: the wrappers run
 bands on several threads). The wrapper (``mvt.filters._conv.sepconv_band``) passes a
-C-contiguous 2-D image (float64, or uint8 with a ring of float64 rows) with H, W >= 1, 1-D
-kernels of length >= 1, step >= 1, ``yo0 >= 0`` and ``out``, zeros of shape ``(n, ceil(W /
-step))`` with ``yo0 + n <= ceil(H / step)``, allocated by NumPy, which puts a large array on
-huge pages (one allocated here faults every 4 KiB: a fresh 2048x2048 float64 array costs ~14 ms
-against ~5.5 ms).
+C-contiguous 2-D image (float64, or uint8 with a ring of ``len(kcol) + 1`` float64 rows) with
+H, W >= 1, 1-D kernels of length >= 1, step >= 1, ``yo0 >= 0`` and ``out``, zeros of shape
+``(n, ceil(W / step))`` with ``yo0 + n <= ceil(H / step)``, allocated by NumPy, which puts a
+large array on huge pages (one allocated here faults every 4 KiB: a fresh 2048x2048 float64
+array costs ~14 ms against ~5.5 ms).
 """
 
 import numpy as np
@@ -26,12 +28,16 @@ import numpy as np
 #pythran export sepconv(uint8[:,:] order(C), float64[:,:] order(C), float64[:], float64[:], int, int, int, float64[:,:] order(C))  # noqa: E501
 def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
     """The image is ``rows`` (float64, H x W) when ``im8`` has no rows; otherwise it is the
-    uint8 image ``im8`` and ``rows`` a ring of at least ``len(kcol)`` rows of W samples, into
-    which each image row is converted to float64 once, where it first enters a column window
-    (image row ``r`` in ring row ``r % len(rows)``). The taps then read float64 rows either
-    way, so the sums are the same as converting each sample at each tap, to the bit; a 2048 x
-    2048 uint8 ismooth(sigma=2) took 14.0 -> 10.2 ms (one thread, AVX2). One function for
-    both: a second instantiation costs as much compile time as the first."""
+    uint8 image ``im8`` and ``rows`` a ring of at least ``len(kcol) + 1`` rows of W samples,
+    into which each image row is converted to float64 once, where it first enters a column
+    window (image row ``r`` in ring row ``r % len(rows)``). The taps then read float64 rows
+    either way, so the sums are the same as converting each sample at each tap, to the bit; a
+    2048 x 2048 uint8 ismooth(sigma=2) took 14.0 -> 10.2 ms (one thread, AVX2). One function
+    for both: a second instantiation costs as much compile time as the first.
+
+    With ``step == 1`` the column sums of two output rows are made in one pass over the ring
+    where all their rows are inside the image (or replicated): three taps of each, from the
+    four rows they read, each loaded once for both (the same sums in the same order)."""
     w = rows.shape[1]
     h = im8.shape[0] if im8.shape[0] > 0 else rows.shape[0]
     nring = rows.shape[0]
@@ -41,17 +47,23 @@ def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
     rr = nr // 2
     ho, wo = out.shape
     # the column sums of one output row, with nr - 1 - rr places before and rr after for the
-    # row kernel's reach beyond the image: zeros, or the border values when replicating
+    # row kernel's reach beyond the image: zeros, or the border values when replicating; two
+    # such rows one after the other (one 1-D array: its slices are all of one type, which
+    # keeps pythran's C++ small)
     pl = max(nr - 1 - rr, 0)
-    buf = np.zeros(w + nr - 1)
-    col = buf[pl:pl + w]   # a view: indexed buf[pl + x], the loops were not vectorised
+    nb = w + nr - 1
+    buf = np.zeros(2 * nb)
+    col0 = buf[pl:pl + w]             # views: indexed buf[pl + x], the loops were not vectorised
+    col1 = buf[nb + pl:nb + pl + w]
     last = -1   # the last image row converted into the ring
-    for yo in range(ho):
-        y = (yo0 + yo) * step
-        for x in range(w):
-            buf[pl + x] = 0.0
+    m2 = 2 if step == 1 else 1        # output rows per column pass
+    for yg in range(0, ho, m2):
+        m = min(m2, ho - yg)
+        y = (yo0 + yg) * step
+        for x in range(m * nb):
+            buf[x] = 0.0
         if im8.shape[0] > 0:
-            top = min(y + rc, h - 1)
+            top = min(y + m - 1 + rc, h - 1)
             # r % nring written out: pythran 0.19 turns `r % n` of a loop variable into a
             # counter that assumes the loop starts at 0, which this one does not
             for r in range(max(last + 1, y + rc - nc + 1, 0), top + 1):
@@ -65,66 +77,102 @@ def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
         # the same order as one tap at a time.
         for t0 in range(0, nc, 3):
             y0 = y + rc - t0
-            if t0 + 3 <= nc and (replicate != 0 or (y0 - 2 >= 0 and y0 < h)):
+            if m == 2 and t0 + 3 <= nc and (replicate != 0 or (y0 - 2 >= 0 and y0 + 1 < h)):
+                # output rows y and y + 1: taps t0.. t0 + 2 read rows y0 + 1 .. y0 - 2
+                rm = min(max(y0 + 1, 0), h - 1)
                 r0 = min(max(y0, 0), h - 1)
                 r1 = min(max(y0 - 1, 0), h - 1)
                 r2 = min(max(y0 - 2, 0), h - 1)
                 k0, k1, k2 = kcol[t0], kcol[t0 + 1], kcol[t0 + 2]
-                # 1-D row views: indexed rows[r0, x] (and out[yo, xo] below), gcc found
-                # "control flow in loop" and did not vectorise
+                am = rows[max(rm - nring * (rm // nring), 0)]
                 a0 = rows[max(r0 - nring * (r0 // nring), 0)]
                 a1 = rows[max(r1 - nring * (r1 // nring), 0)]
                 a2 = rows[max(r2 - nring * (r2 // nring), 0)]
                 for x in range(w):
-                    col[x] = (((col[x] + k0 * a0[x]) + k1 * a1[x]) + k2 * a2[x])
+                    v0 = a0[x]
+                    v1 = a1[x]
+                    col0[x] = (((col0[x] + k0 * v0) + k1 * v1) + k2 * a2[x])
+                    col1[x] = (((col1[x] + k0 * am[x]) + k1 * v0) + k2 * v1)
                 continue
-            for t in range(t0, min(t0 + 3, nc)):
-                yy = y + rc - t
-                if yy < 0 or yy >= h:
-                    if replicate == 0:
-                        continue
-                    yy = 0 if yy < 0 else h - 1
-                a0 = rows[max(yy - nring * (yy // nring), 0)]
-                k = kcol[t]
-                for x in range(w):
-                    col[x] += k * a0[x]
-        if replicate != 0:
-            for x in range(pl):
-                buf[x] = buf[pl]
-            for x in range(rr):
-                buf[pl + w + x] = buf[pl + w - 1]
-        # along the row: out[yo, xo] = sum_t krow[t] * buf[pl + xo * step + rr - t], three taps
-        # per pass, in the order of t
-        row = out[yo]
-        for t0 in range(0, nr, 3):
-            o = max(pl + rr - t0, 2)      # >= 2 when three taps follow
-            if t0 + 3 <= nr:
-                k0, k1, k2 = krow[t0], krow[t0 + 1], krow[t0 + 2]
-                b = buf[o - 2:]   # views at literal offsets, as col above
+            for j in range(m):
+                _column_taps(rows, nring, h, buf[j * nb + pl:j * nb + pl + w], kcol, t0,
+                             y + j + rc - t0, replicate)
+        for j in range(m):
+            _row_taps(buf[j * nb:j * nb + nb], out[yg + j], krow, pl, w, replicate, step)
+
+
+def _column_taps(rows, nring, h, col, kcol, t0, y0, replicate):
+    """sepconv's column sums of one output row: ``col`` += taps ``t0 .. t0 + 2`` of ``kcol``
+    (those there are) times the rows ``y0, y0 - 1, y0 - 2`` of an image of ``h`` rows, held in
+    the ring ``rows`` of ``nring`` rows"""
+    nc = kcol.shape[0]
+    w = col.shape[0]
+    if t0 + 3 <= nc and (replicate != 0 or (y0 - 2 >= 0 and y0 < h)):
+        r0 = min(max(y0, 0), h - 1)
+        r1 = min(max(y0 - 1, 0), h - 1)
+        r2 = min(max(y0 - 2, 0), h - 1)
+        k0, k1, k2 = kcol[t0], kcol[t0 + 1], kcol[t0 + 2]
+        # 1-D row views: indexed rows[r0, x] (and out[yo, xo] below), gcc found
+        # "control flow in loop" and did not vectorise
+        a0 = rows[max(r0 - nring * (r0 // nring), 0)]
+        a1 = rows[max(r1 - nring * (r1 // nring), 0)]
+        a2 = rows[max(r2 - nring * (r2 // nring), 0)]
+        for x in range(w):
+            col[x] = (((col[x] + k0 * a0[x]) + k1 * a1[x]) + k2 * a2[x])
+        return
+    for t in range(t0, min(t0 + 3, nc)):
+        yy = y0 + t0 - t
+        if yy < 0 or yy >= h:
+            if replicate == 0:
+                continue
+            yy = 0 if yy < 0 else h - 1
+        a0 = rows[max(yy - nring * (yy // nring), 0)]
+        k = kcol[t]
+        for x in range(w):
+            col[x] += k * a0[x]
+
+
+def _row_taps(buf, row, krow, pl, w, replicate, step):
+    """sepconv's row pass of one output row: ``row[xo]`` += ``sum_t krow[t] * buf[pl + xo *
+    step + rr - t]`` over the column sums ``buf[pl:pl + w]``, extended by their border values
+    first when replicating, three taps per pass, in the order of t"""
+    nr = krow.shape[0]
+    rr = nr // 2
+    wo = row.shape[0]
+    if replicate != 0:
+        for x in range(pl):
+            buf[x] = buf[pl]
+        for x in range(rr):
+            buf[pl + w + x] = buf[pl + w - 1]
+    for t0 in range(0, nr, 3):
+        o = max(pl + rr - t0, 2)      # >= 2 when three taps follow
+        if t0 + 3 <= nr:
+            k0, k1, k2 = krow[t0], krow[t0 + 1], krow[t0 + 2]
+            b = buf[o - 2:]   # views at literal offsets, as col above
+            if step == 1:
+                for xo in range(wo):
+                    row[xo] = (((row[xo] + k0 * b[xo + 2]) + k1 * b[xo + 1]) + k2 * b[xo])
+            elif step == 2:   # a stride known to the compiler: the loads vectorise
+                for xo in range(wo):
+                    q = 2 * xo
+                    row[xo] = (((row[xo] + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
+            else:
+                for xo in range(wo):
+                    q = step * xo
+                    row[xo] = (((row[xo] + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
+        else:
+            for t in range(t0, nr):
+                b = buf[max(pl + rr - t, 0):]
+                k = krow[t]
                 if step == 1:
                     for xo in range(wo):
-                        row[xo] = (((row[xo] + k0 * b[xo + 2]) + k1 * b[xo + 1]) + k2 * b[xo])
-                elif step == 2:   # a stride known to the compiler: the loads vectorise
+                        row[xo] += k * b[xo]
+                elif step == 2:
                     for xo in range(wo):
-                        q = 2 * xo
-                        row[xo] = (((row[xo] + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
+                        row[xo] += k * b[2 * xo]
                 else:
                     for xo in range(wo):
-                        q = step * xo
-                        row[xo] = (((row[xo] + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
-            else:
-                for t in range(t0, nr):
-                    b = buf[max(pl + rr - t, 0):]
-                    k = krow[t]
-                    if step == 1:
-                        for xo in range(wo):
-                            row[xo] += k * b[xo]
-                    elif step == 2:
-                        for xo in range(wo):
-                            row[xo] += k * b[2 * xo]
-                    else:
-                        for xo in range(wo):
-                            row[xo] += k * b[step * xo]
+                        row[xo] += k * b[step * xo]
 
 
 #pythran export pyramid5(float64[:,:] order(C), float64[:], int, int, float64[:,:] order(C))

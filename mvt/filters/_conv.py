@@ -92,10 +92,11 @@ _NO_UINT8 = np.zeros((0, 1), np.uint8)
 def sepconv_band(kernel: Any, plane: np.ndarray, kcol: np.ndarray, krow: np.ndarray,
                  replicate: int, step: int, y0: int, out: np.ndarray) -> None:
     """``kernel.sepconv`` of a uint8 or float64 plane into the output rows ``out`` from
-    ``y0`` on: a uint8 plane goes with a ring of ``len(kcol)`` float64 rows of its own (one
-    per call, so per thread), a float64 one as the rows themselves."""
+    ``y0`` on: a uint8 plane goes with a ring of ``len(kcol) + 1`` float64 rows of its own
+    (one per call, so per thread: the column windows of two output rows), a float64 one as
+    the rows themselves."""
     if plane.dtype == np.uint8:
-        kernel.sepconv(plane, np.empty((kcol.size, plane.shape[1])), kcol, krow, replicate,
+        kernel.sepconv(plane, np.empty((kcol.size + 1, plane.shape[1])), kcol, krow, replicate,
                        step, y0, out)
     else:
         kernel.sepconv(_NO_UINT8, plane, kcol, krow, replicate, step, y0, out)
