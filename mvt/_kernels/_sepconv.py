@@ -16,10 +16,10 @@ columns ``0, step, 2 step, ...`` are computed (decimation for ipyramid/ishrink).
 ``out`` holds the output rows from ``yo0`` on (a band of the whole result: the wrappers run
 bands on several threads). The wrapper (``mvt.filters._conv.sepconv_band``) passes a
 C-contiguous 2-D image (float64, or uint8 with a ring of ``len(kcol) + 1`` float64 rows) with
-H, W >= 1, 1-D kernels of length >= 1, step >= 1, ``yo0 >= 0`` and ``out``, zeros of shape
-``(n, ceil(W / step))`` with ``yo0 + n <= ceil(H / step)``, allocated by NumPy, which puts a
-large array on huge pages (one allocated here faults every 4 KiB: a fresh 2048x2048 float64
-array costs ~14 ms against ~5.5 ms).
+H, W >= 1, 1-D kernels of length >= 1, step >= 1, ``yo0 >= 0`` and ``out`` of shape ``(n,
+ceil(W / step))`` with ``yo0 + n <= ceil(H / step)``, whatever it holds (every value is
+written), allocated by NumPy, which puts a large array on huge pages (one allocated here
+faults every 4 KiB: a fresh 2048x2048 float64 array costs ~14 ms against ~5.5 ms).
 """
 
 import numpy as np
@@ -37,7 +37,10 @@ def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
 
     With ``step == 1`` the column sums of two output rows are made in one pass over the ring
     where all their rows are inside the image (or replicated): three taps of each, from the
-    four rows they read, each loaded once for both (the same sums in the same order)."""
+    four rows they read, each loaded once for both (the same sums in the same order). Every
+    value of ``out`` is written: each row pass sums from +0.0, as into zeros, and stores, so
+    the wrapper need not zero the output (``np.zeros`` of it was ~10 % of a 512x512 uint8
+    ismooth)."""
     w = rows.shape[1]
     h = im8.shape[0] if im8.shape[0] > 0 else rows.shape[0]
     nring = rows.shape[0]
@@ -55,6 +58,8 @@ def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
     buf = np.zeros(2 * nb)
     col0 = buf[pl:pl + w]             # views: indexed buf[pl + x], the loops were not vectorised
     col1 = buf[nb + pl:nb + pl + w]
+    buf0 = buf[0:nb]
+    buf1 = buf[nb:2 * nb]
     last = -1   # the last image row converted into the ring
     m2 = 2 if step == 1 else 1        # output rows per column pass
     for yg in range(0, ho, m2):
@@ -94,11 +99,12 @@ def sepconv(im8, rows, kcol, krow, replicate, step, yo0, out):
                     col0[x] = (((col0[x] + k0 * v0) + k1 * v1) + k2 * a2[x])
                     col1[x] = (((col1[x] + k0 * am[x]) + k1 * v0) + k2 * v1)
                 continue
-            for j in range(m):
-                _column_taps(rows, nring, h, buf[j * nb + pl:j * nb + pl + w], kcol, t0,
-                             y + j + rc - t0, replicate)
-        for j in range(m):
-            _row_taps(buf[j * nb:j * nb + nb], out[yg + j], krow, pl, w, replicate, step)
+            _column_taps(rows, nring, h, col0, kcol, t0, y + rc - t0, replicate)
+            if m == 2:
+                _column_taps(rows, nring, h, col1, kcol, t0, y + 1 + rc - t0, replicate)
+        _row_taps(buf0, out[yg], krow, pl, w, replicate, step)
+        if m == 2:
+            _row_taps(buf1, out[yg + 1], krow, pl, w, replicate, step)
 
 
 def _column_taps(rows, nring, h, col, kcol, t0, y0, replicate):
@@ -133,9 +139,9 @@ def _column_taps(rows, nring, h, col, kcol, t0, y0, replicate):
 
 
 def _row_taps(buf, row, krow, pl, w, replicate, step):
-    """sepconv's row pass of one output row: ``row[xo]`` += ``sum_t krow[t] * buf[pl + xo *
-    step + rr - t]`` over the column sums ``buf[pl:pl + w]``, extended by their border values
-    first when replicating, three taps per pass, in the order of t"""
+    """sepconv's row pass of one output row: ``row[xo] = sum_t krow[t] * buf[pl + xo * step +
+    rr - t]`` (summed from +0.0) over the column sums ``buf[pl:pl + w]``, extended by their
+    border values first when replicating, three taps per pass, in the order of t"""
     nr = krow.shape[0]
     rr = nr // 2
     wo = row.shape[0]
@@ -144,9 +150,28 @@ def _row_taps(buf, row, krow, pl, w, replicate, step):
             buf[x] = buf[pl]
         for x in range(rr):
             buf[pl + w + x] = buf[pl + w - 1]
+    if nr < 3:
+        for xo in range(wo):
+            row[xo] = 0.0
     for t0 in range(0, nr, 3):
         o = max(pl + rr - t0, 2)      # >= 2 when three taps follow
-        if t0 + 3 <= nr:
+        if t0 == 0 and nr >= 3:
+            # the first three taps are summed from +0.0, as into a row of zeros, and stored:
+            # ``out`` need not be zeros (a memset of it was ~10 % of ismooth at 512x512)
+            k0, k1, k2 = krow[0], krow[1], krow[2]
+            b = buf[o - 2:]
+            if step == 1:
+                for xo in range(wo):
+                    row[xo] = (((0.0 + k0 * b[xo + 2]) + k1 * b[xo + 1]) + k2 * b[xo])
+            elif step == 2:
+                for xo in range(wo):
+                    q = 2 * xo
+                    row[xo] = (((0.0 + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
+            else:
+                for xo in range(wo):
+                    q = step * xo
+                    row[xo] = (((0.0 + k0 * b[q + 2]) + k1 * b[q + 1]) + k2 * b[q])
+        elif t0 + 3 <= nr:
             k0, k1, k2 = krow[t0], krow[t0 + 1], krow[t0 + 2]
             b = buf[o - 2:]   # views at literal offsets, as col above
             if step == 1:

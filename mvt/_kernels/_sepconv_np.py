@@ -23,9 +23,10 @@ _BAND_BYTES = 1 << 18
 
 def sepconv(im8: np.ndarray, rows: np.ndarray, kcol: np.ndarray, krow: np.ndarray,
             replicate: int, step: int, yo0: int, out: np.ndarray) -> None:
-    """``out`` += output rows ``yo0 ..`` of the (decimated) convolution, as
-    ``_sepconv.sepconv``: zeros (``replicate == 0``) or the border (``!= 0``) outside. The
-    image is ``im8`` if it has rows, else ``rows`` (the kernel's ring is not needed here)."""
+    """``out`` = output rows ``yo0 ..`` of the (decimated) convolution, as
+    ``_sepconv.sepconv`` (summed from +0.0): zeros (``replicate == 0``) or the border (``!= 0``)
+    outside. The image is ``im8`` if it has rows, else ``rows`` (the kernel's ring is not
+    needed here)."""
     im = im8 if im8.shape[0] > 0 else rows
     rows = max(8, _BAND_BYTES // (8 * (im.shape[1] + krow.shape[0])))
     for b0 in range(0, out.shape[0], rows):
@@ -42,6 +43,7 @@ def _band(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, replicate: int, st
     ho, wo = out.shape
     if ho == 0:
         return
+    out[...] = 0.0   # the kernel's sums start from +0.0, whatever out held
     pl = max(nr - 1 - rr, 0)
     # the image rows this band reads, in float64 (exact): the border rows where they are
     # outside the image (replicate), or zeros, which add exactly nothing (a sum that starts at

@@ -75,7 +75,8 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
 
     def one(plane: np.ndarray) -> np.ndarray:
         plane = np.ascontiguousarray(plane)
-        out = new_image((-(-plane.shape[0] // step), -(-plane.shape[1] // step)), zero=True)
+        # every value is written (no zeros needed: a memset was ~10 % of a 512x512 ismooth)
+        out = new_image((-(-plane.shape[0] // step), -(-plane.shape[1] // step)))
         run_bands(lambda y0, y1: sepconv_band(kernel, plane, kcol, krow, flag, step, y0,
                                               out[y0:y1]),
                   *out.shape, sepconv_cost(kcol.size, krow.size, step))

@@ -370,11 +370,10 @@ def ipyramid(im: Any, sigma: float = 1, N: int | None = None) -> list[np.ndarray
         for _ in range(N):
             shape = ((plane.shape[0] + 1) // 2, (plane.shape[1] + 1) // 2)
             if shape[0] * shape[1] * cost < small:
-                # pyramid5 writes every value, sepconv adds into zeros
-                level = np.empty(shape) if five else np.zeros(shape)
+                level = np.empty(shape)    # pyramid5 and sepconv write every value
                 band(plane, level, 0, shape[0])
             else:
-                level = new_image(shape, zero=not five)
+                level = new_image(shape)
                 run_bands(lambda y0, y1, p=plane, q=level: band(p, q, y0, y1),
                           *level.shape, cost)
             out.append(level)
