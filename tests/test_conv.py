@@ -96,3 +96,78 @@ def test_separable_weights_float32_pixels_in_double_precision(backend):
         np.testing.assert_array_equal(separable(im, kc, kr, step=step, backend=backend),
                                       separable(im.astype(np.float64), kc, kr, step=step,
                                                 backend=backend))
+
+
+# ------------------------------------- sepconv's two-row column pass and written outputs
+_SHAPES_2ROW = [(1, 1), (1, 5), (2, 1), (2, 2), (3, 3), (3, 8), (4, 7), (5, 2), (8, 9), (17, 6)]
+
+
+def _signed_zeros(rng, shape):
+    # standard normal values with a fifth of them -0.0 or +0.0
+    im = rng.standard_normal(shape)
+    zero = rng.random(shape) < 0.2
+    im[zero] = np.where(rng.random(zero.sum()) < 0.5, -0.0, 0.0)
+    return im
+
+
+@pytest.mark.parametrize("shape", _SHAPES_2ROW)
+def test_sepconv_two_row_pass_is_the_numpy_reference_bit_for_bit(backend, shape):
+    # Without decimation the kernel makes the column sums of output rows y, y + 1 in one pass
+    # where their rows are inside the image, one row at a time elsewhere, and it writes every
+    # value of its output. Against the NumPy form (one whole-image pass per tap, the same sums
+    # in the same order): bit for bit, signs of zero included, for 1..3 rows and columns, odd
+    # and even sizes, kernels longer than the image, both dtypes the kernel reads, both edge
+    # modes, steps 1..3, and bands of output rows that start on even and odd rows, into
+    # outputs full of NaN.
+    rng = np.random.default_rng(sum(shape) * 31 + shape[0])
+    kern, ref = load("_sepconv", backend), load("_sepconv", "numpy")
+    images = (rng.integers(0, 256, shape).astype(np.uint8), _signed_zeros(rng, shape))
+    for im in images:
+        for nc, nr in ((1, 1), (2, 3), (3, 2), (4, 4), (5, 5), (6, 9), (9, 9), (13, 7)):
+            kc, kr = rng.standard_normal(nc), rng.standard_normal(nr)
+            for step in (1, 2, 3):
+                ho, wo = -(-shape[0] // step), -(-shape[1] // step)
+                for replicate in (0, 1):
+                    want = np.full((ho, wo), np.nan)
+                    sepconv_band(ref, im, kc, kr, replicate, step, 0, want)
+                    cuts = sorted({0, 1, 2, 3, ho // 2, ho - 1, ho} & set(range(ho + 1)))
+                    for a, b in zip([0, *cuts], [*cuts, ho], strict=True):
+                        got = np.full((ho, wo), np.nan)
+                        for y0, y1 in ((0, a), (a, b), (b, ho)):
+                            if y1 > y0:
+                                sepconv_band(kern, im, kc, kr, replicate, step, y0, got[y0:y1])
+                        msg = f"{im.dtype} {shape} {nc}x{nr} step {step} rep {replicate} {a}:{b}"
+                        np.testing.assert_array_equal(got, want, err_msg=msg)
+                        assert np.array_equal(np.signbit(got), np.signbit(want)), msg
+    # the uint8 image and its float64 copy: the same sums (the ring holds exact conversions)
+    u8 = images[0]
+    g = np.array([0.1, 0.2, 0.4, 0.2, 0.1])
+    a, b = np.full(shape, np.nan), np.full(shape, np.nan)
+    sepconv_band(kern, u8, g, g, 0, 1, 0, a)
+    sepconv_band(kern, u8.astype(np.float64), g, g, 0, 1, 0, b)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_separable_never_depends_on_the_thread_count_or_band_edges(monkeypatch):
+    # run_bands splits the output rows into 1..4 bands (here at any size: the minimum band
+    # time set to 1 ns), so a band may start on an odd row inside a two-row group
+    import mvt
+    from mvt import _kernels
+
+    rng = np.random.default_rng(21)
+    im8 = rng.integers(0, 256, (37, 29)).astype(np.uint8)
+    imf = _signed_zeros(rng, (37, 29))
+    g = np.exp(-np.arange(-4.0, 5.0) ** 2 / 8)
+    before = mvt.set_num_threads(1)
+    try:
+        want = [separable(im, g, g[::-1] * 0.5, replicate=rep, step=step)
+                for im in (im8, imf) for rep in (False, True) for step in (1, 2)]
+        monkeypatch.setattr(_kernels, "_MIN_BAND_NS", 1)
+        for n in (2, 3, 4):
+            mvt.set_num_threads(n)
+            got = [separable(im, g, g[::-1] * 0.5, replicate=rep, step=step)
+                   for im in (im8, imf) for rep in (False, True) for step in (1, 2)]
+            for a, b in zip(got, want, strict=True):
+                np.testing.assert_array_equal(a, b)
+    finally:
+        mvt.set_num_threads(before)
