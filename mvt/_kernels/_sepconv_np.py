@@ -78,6 +78,4 @@ def pyramid5(im: np.ndarray, k: np.ndarray, yo0: int, yo1: int, out: np.ndarray)
     itself, called as the filters call it."""
     from ..filters._conv import sepconv_band
 
-    band = out[:yo1 - yo0]
-    band[...] = 0.0   # sepconv adds into its output
-    sepconv_band(sys.modules[__name__], im, k, k, 0, 2, yo0, band)
+    sepconv_band(sys.modules[__name__], im, k, k, 0, 2, yo0, out[:yo1 - yo0])
