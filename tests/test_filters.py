@@ -291,6 +291,34 @@ def test_pyramid5_is_sepconv_bit_for_bit(backend):
         np.testing.assert_allclose(plain[1], same(im, mvt.kgauss(sigma))[::2, ::2], atol=1e-12)
 
 
+def test_pyramid5_tiny_shapes_and_any_bands_are_the_numpy_reference(backend):
+    # every shape of 1..6 rows and columns (odd widths end on an even sample of their own),
+    # uint8 and float64 with signed zeros, each band split, into NaN-filled outputs: the
+    # NumPy form (sepconv's sums, one tap at a time) bit for bit, signs of zero included
+    from mvt._kernels import load
+    from mvt.filters.linear import _gauss1d
+
+    kern, ref = load("_sepconv", backend), load("_sepconv", "numpy")
+    g = _gauss1d(1.0)
+    rng = np.random.default_rng(15)
+    for h in range(1, 7):
+        for w in range(1, 7):
+            f64 = rng.standard_normal((h, w))
+            f64[rng.random((h, w)) < 0.3] = -0.0
+            for im in (rng.integers(0, 256, (h, w)).astype(np.uint8), f64):
+                ho, wo = (h + 1) // 2, (w + 1) // 2
+                want = np.full((ho, wo), np.nan)
+                ref.pyramid5(im, g, 0, ho, want)
+                for cut in range(ho + 1):
+                    got = np.full((ho, wo), np.nan)
+                    if cut:
+                        kern.pyramid5(im, g, 0, cut, got[:cut])
+                    if cut < ho:
+                        kern.pyramid5(im, g, cut, ho, got[cut:])
+                    np.testing.assert_array_equal(got, want, err_msg=f"{im.dtype} {h}x{w} {cut}")
+                    assert np.array_equal(np.signbit(got), np.signbit(want))
+
+
 def test_ishrink_manual_example(camera):
     s = mvt.ishrink(camera, 2, 4)
     assert s.shape == (128, 128)

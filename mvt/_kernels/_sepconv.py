@@ -237,10 +237,12 @@ def pyramid5(im, k, yo0, yo1, out):
             even = ring[d + 1:d + 1 + wo]
             odd = ring[d + wo + 3:d + wo + 3 + no]
             src = im[max(r, 0)]
-            for x in range(wo):
-                even[x] = float(src[2 * x])
+            # one pass over the row for both halves (two stride-2 passes were 2-4 % slower)
             for x in range(no):
+                even[x] = float(src[2 * x])
                 odd[x] = float(src[2 * x + 1])
+            if wo > no:
+                even[wo - 1] = float(src[w - 1])
         last = max(last, top)
         # the ring rows of image rows y + 2, y + 1, .. y - 2 (sepconv's tap order), or row 5
         s0 = 5 if y + 2 >= h else (y + 2) - 5 * ((y + 2) // 5)
