@@ -62,7 +62,7 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
     """``conv2(kcol, krow, im, 'same')`` on every plane, keeping rows and columns ``::step``.
 
     The compiled kernel ``mvt/_kernels/_sepconv.py`` does both 1-D passes row by row with a
-    one-row buffer, on bands of output rows in threads (the same sums whatever the bands).
+    two-row buffer, on bands of output rows in threads (the same sums whatever the bands).
     ``replicate`` extends the image by its border pixels instead of zeros. ``im`` is ``(H, W)``
     or ``(H, W, P)`` of any real dtype (read as :func:`kernel_input` says); the result is
     float64. Callers validate.

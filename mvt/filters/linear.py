@@ -91,7 +91,7 @@ def ismooth(im: Any, sigma: float) -> np.ndarray:
     -----
     The kernel is separable, ``kgauss(sigma) == outer(g, g)``, so the filter runs as a column pass
     and a row pass with the 1-D factor ``g``: ``2(2w+1)`` instead of ``(2w+1)**2`` multiplications
-    per pixel, in one compiled sweep (``mvt/_kernels/_sepconv.py``) with a one-row buffer, on
+    per pixel, in one compiled sweep (``mvt/_kernels/_sepconv.py``) with a two-row buffer, on
     several threads for a large image (``mvt.set_num_threads``; the same result). It equals
     ``scipy.ndimage.convolve(im, mvt.kgauss(sigma), mode='constant')`` to rounding
     (``validation/checks/filters.py``).
