@@ -62,7 +62,7 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
     """``conv2(kcol, krow, im, 'same')`` on every plane, keeping rows and columns ``::step``.
 
     The compiled kernel ``mvt/_kernels/_sepconv.py`` does both 1-D passes row by row with a
-    one-row buffer, on bands of output rows in threads (the same sums whatever the bands).
+    two-row buffer, on bands of output rows in threads (the same sums whatever the bands).
     ``replicate`` extends the image by its border pixels instead of zeros. ``im`` is ``(H, W)``
     or ``(H, W, P)`` of any real dtype (read as :func:`kernel_input` says); the result is
     float64. Callers validate.
@@ -75,7 +75,8 @@ def separable(im: np.ndarray, kcol: np.ndarray, krow: np.ndarray, *, replicate: 
 
     def one(plane: np.ndarray) -> np.ndarray:
         plane = np.ascontiguousarray(plane)
-        out = new_image((-(-plane.shape[0] // step), -(-plane.shape[1] // step)), zero=True)
+        # every value is written (no zeros needed: a memset was ~10 % of a 512x512 ismooth)
+        out = new_image((-(-plane.shape[0] // step), -(-plane.shape[1] // step)))
         run_bands(lambda y0, y1: sepconv_band(kernel, plane, kcol, krow, flag, step, y0,
                                               out[y0:y1]),
                   *out.shape, sepconv_cost(kcol.size, krow.size, step))
@@ -92,10 +93,11 @@ _NO_UINT8 = np.zeros((0, 1), np.uint8)
 def sepconv_band(kernel: Any, plane: np.ndarray, kcol: np.ndarray, krow: np.ndarray,
                  replicate: int, step: int, y0: int, out: np.ndarray) -> None:
     """``kernel.sepconv`` of a uint8 or float64 plane into the output rows ``out`` from
-    ``y0`` on: a uint8 plane goes with a ring of ``len(kcol)`` float64 rows of its own (one
-    per call, so per thread), a float64 one as the rows themselves."""
+    ``y0`` on: a uint8 plane goes with a ring of ``len(kcol) + 1`` float64 rows of its own
+    (one per call, so per thread: the column windows of two output rows), a float64 one as
+    the rows themselves."""
     if plane.dtype == np.uint8:
-        kernel.sepconv(plane, np.empty((kcol.size, plane.shape[1])), kcol, krow, replicate,
+        kernel.sepconv(plane, np.empty((kcol.size + 1, plane.shape[1])), kcol, krow, replicate,
                        step, y0, out)
     else:
         kernel.sepconv(_NO_UINT8, plane, kcol, krow, replicate, step, y0, out)
