@@ -20,6 +20,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from .. import _kernels
 from .._util import as_array, check_array, check_image, check_int, check_points, describe
 
 __all__ = ["MatchResult", "imatch", "isimilarity", "zncc"]
@@ -148,7 +149,7 @@ def _direct_is_quicker(ny: int, region_width: int, tsize: int) -> bool:
 
 def _pocketfft_binding() -> Any:
     """scipy's own binding of pocketfft, or None if it is missing or differs from what
-    :func:`_correlate_rows` expects (then scipy.fft's public functions are used).
+    :func:`_correlate` expects (then scipy.fft's public functions are used).
 
     The binding is private (``scipy.fft._pocketfft.pypocketfft``; the same ``c2c``, ``r2c``,
     ``c2r`` since scipy 1.4), so it is taken only once it has given the public functions'
@@ -174,6 +175,15 @@ def _pocketfft_binding() -> Any:
 
 
 _POCKETFFT: Any = False  # not looked for yet
+# the _match kernel module by backend name: load() costs ~0.6 us of a 40-250 us call
+_KERNEL: dict[str, Any] = {}
+
+
+def _match_kernel() -> Any:
+    """``_kernels.load("_match")`` for the backend in use, kept in :data:`_KERNEL`."""
+    kern = _KERNEL[_kernels.BACKEND] = _kernels.load("_match")
+    return kern
+
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
 # The FFT path's four arrays, kept per thread for the next call of the same layout: imatch is
 # called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
@@ -185,23 +195,26 @@ _KEEP_MAX = 1 << 24
 
 
 def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
-    """The arrays of :func:`_correlate_rows` for a ``th x tw`` template over the region ``src``
-    (``(rh, rw)``, any real dtype): ``rows``, ``spec``, ``work`` and ``num``.
+    """The arrays of :func:`_correlate` for a ``th x tw`` template over the region ``src``
+    (``(rh, rw)``, any real dtype), with ``src`` converted into them: ``rows``, ``spec``,
+    ``work``, ``num``, then views of them that the call uses (see below).
 
     ``rows`` is ``(rh + th, n1)`` float64, zero but for the region, converted here into its top
-    left; the caller puts the reversed template into ``rows[rh:, :tw]``. ``rows[:rh]``
-    (C-contiguous, zero beyond column ``rw``) is also the region the normalisation reads: it
-    makes the same column and running sums up to column ``rw``, so one float64 copy of the
-    region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) is zero but for the rows
-    the row transforms write; ``work`` (the same shape) and ``num`` (``(rh - th + 1, n1)``) are
-    only written into. The arrays of the thread's previous call are reused when the layout is
-    the same: each call writes the same parts of ``rows`` and ``spec``, so their zeros stay.
+    left; the caller puts the reversed template into ``rows[rh:, :tw]`` (the view ``[6]``).
+    ``rows[:rh]`` (C-contiguous, zero beyond column ``rw``; the view ``[5]``) is also the region
+    the normalisation reads: it makes the same column and running sums up to column ``rw``, so
+    one float64 copy of the region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) is
+    zero but for the rows the row transforms write; ``work`` (the same shape) and ``num``
+    (``(rh - th + 1, n1)``) are only written into. The arrays of the thread's previous call are
+    reused when the layout is the same: each call writes the same parts of ``rows`` and
+    ``spec``, so their zeros stay. The views are made with the arrays, not at every call
+    (~0.3 us each, eight of them).
     """
     rh, rw = src.shape
     key = (rh, rw, th, tw)
     kept = getattr(_KEEP, "arrays", None)
     if kept is not None and kept[0] == key:
-        rows, spec, work, num = kept[1]
+        bufs = kept[1]
     else:
         n = _FFT_LENGTHS.get((rh, rw))
         if n is None:   # next_fast_len costs ~1.4 us a call
@@ -213,70 +226,72 @@ def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
             # valid offset's sum stays inside it without wrapping
             n = _FFT_LENGTHS[rh, rw] = (fft.next_fast_len(rh, real=True),
                                         fft.next_fast_len(rw, real=True))
+        n0, m = n[0], n[1] // 2 + 1
         rows = np.zeros((rh + th, n[1]))
-        spec = np.zeros((2, n[0], n[1] // 2 + 1), np.complex128)
+        spec = np.zeros((2, n0, m), np.complex128)
         work = np.empty_like(spec)
         num = np.empty((rh - th + 1, n[1]))
+        # The layout of _correlate's transforms: the region's row spectra at the end of the
+        # first n0 rows of spec (shifted down by d, which shifts the result by d), the
+        # template's at the start of the second n0; of the product only the valid rows are
+        # transformed back.
+        d = n0 - rh
+        prod = work[0]
+        bufs = (rows, spec, work, num, rows[:rh, :rw], rows[:rh], rows[rh:, :tw],
+                spec.reshape(2 * n0, m)[d:n0 + th], prod, work[1], prod[d + th - 1:])
         if rows.nbytes + 2 * spec.nbytes + num.nbytes <= _KEEP_MAX:
-            _KEEP.arrays = (key, (rows, spec, work, num))
-    rows[:rh, :rw] = src
-    return rows, spec, work, num
+            _KEEP.arrays = (key, bufs)
+    bufs[4][...] = src
+    return bufs
 
 
-def _correlate_rows(rows: np.ndarray, spec: np.ndarray, work: np.ndarray, num: np.ndarray,
-                    th: int, pp: Any = None) -> np.ndarray:
+def _correlate(bufs: tuple[np.ndarray, ...], pp: Any = None) -> np.ndarray:
     """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT, with
-    the arrays of :func:`_fft_buffers`, the reversed template in ``rows`` (columns of ``num``
-    outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding (see
-    :func:`_pocketfft_binding`), which writes into ``num``; else scipy.fft's public functions,
-    which give the same bits in a new array."""
-    rh, n0, m = rows.shape[0] - th, spec.shape[1], spec.shape[2]
-    n1 = rows.shape[1]
+    the arrays and views of :func:`_fft_buffers`, the reversed template in ``rows`` (columns
+    of ``num`` outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft
+    binding (see :func:`_pocketfft_binding`), which writes into ``num``; else scipy.fft's
+    public functions, which give the same bits in a new array."""
+    rows, spec, work, num, _, _, _, spec_rows, prod, tspec, valid = bufs
     # Circular correlation of the zero-padded region with the reversed template. The rows of
     # both are transformed in one call (padded by _fft_buffers: scipy's own padding costs
-    # more) and laid out as one array: the region's n0 rows (it sits at their end, shifted
-    # down by d, which shifts the result by d) and then the template's n0, its zero rows never
-    # transformed. Then the columns of both in one call, and of the product only the valid
-    # rows are transformed back. The column transforms write into work, so that the zeros of
-    # spec stay for the next call (refilled at every call they cost 3-5 us).
-    d = n0 - rh
+    # more), then the columns of both in one call, and of the product only the valid rows are
+    # transformed back. The column transforms write into work, so that the zeros of spec stay
+    # for the next call (refilled at every call they cost 3-5 us).
     if pp is not None:
         # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
-        pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec.reshape(2 * n0, m)[d:n0 + th],
-               nthreads=1)
+        pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec_rows, nthreads=1)
         pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=work, nthreads=1)
-        prod = work[0]
-        prod *= work[1]
+        prod *= tspec
         pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
-        return pp.c2r(prod[d + th - 1:], axes=(1,), lastsize=n1, forward=False, inorm=2,
+        return pp.c2r(valid, axes=(1,), lastsize=rows.shape[1], forward=False, inorm=2,
                       out=num, nthreads=1)
     from scipy import fft
 
-    spec.reshape(2 * n0, m)[d:n0 + th] = fft.rfft(rows, axis=1)
+    spec_rows[...] = fft.rfft(rows, axis=1)
     both = fft.fft(spec, axis=1)
-    prod = both[0]
-    prod *= both[1]
-    return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
+    p = both[0]
+    p *= both[1]
+    p = fft.ifft(p, axis=0, overwrite_x=True)
+    return fft.irfft(p[p.shape[0] - valid.shape[0]:], rows.shape[1], axis=1)
 
 
 def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.ndarray:
-    """:func:`_correlate_rows` of the zero-mean template ``t`` over ``region``, in a new
-    array."""
+    """:func:`_correlate` of the zero-mean template ``t`` over ``region``, in a new array."""
     th, tw = t.shape
-    rows, spec, work, num = _fft_buffers(region, th, tw)
-    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    return _correlate_rows(rows, spec, work, num, th, pp).copy()
+    bufs = _fft_buffers(region, th, tw)
+    bufs[6][...] = t[::-1, ::-1]
+    return _correlate(bufs, pp).copy()
 
 
 def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
-                     out: np.ndarray) -> None:
+                     out: np.ndarray) -> int:
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
-    correlations computed by FFT; the kernel normalises them."""
+    correlations computed by FFT; the kernel normalises them. Returns what the kernel does."""
     th, tw = t.shape
-    rows, spec, work, num = _fft_buffers(region, th, tw)
-    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    kern.zncc_normalise(_correlate_rows(rows, spec, work, num, th, _pocketfft_binding()),
-                        tw - 1, tss, rows[:region.shape[0]], th, tw, out)
+    bufs = _fft_buffers(region, th, tw)
+    bufs[6][...] = t[::-1, ::-1]
+    return kern.zncc_normalise(_correlate(bufs, _pocketfft_binding()), tw - 1, tss, bufs[5], th,
+                               tw, out)
 
 
 class MatchResult(NamedTuple):
@@ -352,10 +367,9 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     ----------
     Machine Vision Toolbox Release 2 manual: imatch.
     """
-    from .._kernels import load
-
     a = check_image(im1, "imatch", "im1", ndim=(2,))
-    b = check_image(im2, "imatch", "im2", ndim=(2,))
+    # the same image twice (as in the manual's example) is checked once
+    b = a if im2 is im1 else check_image(im2, "imatch", "im2", ndim=(2,))
     # check_int's own first test, here (~0.5 us each of a call of 40-250 us)
     x = x if type(x) is int else check_int(x, "imatch", "x")
     y = y if type(y) is int else check_int(y, "imatch", "y")
@@ -376,8 +390,8 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if direct:
         region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
     else:   # the FFT's padded rows hold the one float64 copy of the region
-        rows, spec, work, num = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
-        region = rows[:r1 - r0 + 1]
+        bufs = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
+        region = bufs[5]
     if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
             np.isfinite(traw).all() and np.isfinite(region).all()):
         raise ValueError("imatch: the template or the search region contains NaN or infinite "
@@ -389,14 +403,14 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if tss <= 1e-12 * float(np.vdot(traw, traw)):
         tss = 0.0  # a constant template: no ZNCC anywhere
     t = tv.reshape(th, tw)
-    kern = load("_match")
+    kern = _KERNEL.get(_kernels.BACKEND) or _match_kernel()
     s = np.empty((ny, nx))
     if direct:
         kern.zncc_search(t, tss, region, s)
     else:
-        rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-        num = _correlate_rows(rows, spec, work, num, th, _pocketfft_binding())
-        kern.zncc_normalise(num, tw - 1, tss, region, th, tw, s)
+        bufs[6][...] = t[::-1, ::-1]
+        kern.zncc_normalise(_correlate(bufs, _POCKETFFT if _POCKETFFT is not False
+                                       else _pocketfft_binding()), tw - 1, tss, region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
     # costs 1.2 us of a 43 us call at w2=7, search=7; the column maxima's argmax and then the
     # column's took 5.5 against 3.7 us at 65x65)
