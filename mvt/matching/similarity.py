@@ -185,7 +185,7 @@ def _match_kernel() -> Any:
     return kern
 
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
-# The FFT path's four arrays, kept per thread for the next call of the same layout: imatch is
+# The FFT path's two arrays, kept per thread for the next call of the same layout: imatch is
 # called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
 # every call were paged in again at every call in some processes (glibc returns the top of
 # the heap to the system): w2=20, s=60 took 1026 us in the pytest-benchmark process, 450 us
@@ -197,18 +197,18 @@ _KEEP_MAX = 1 << 24
 def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
     """The arrays of :func:`_correlate` for a ``th x tw`` template over the region ``src``
     (``(rh, rw)``, any real dtype), with ``src`` converted into them: ``rows``, ``spec``,
-    ``work``, ``num``, then views of them that the call uses (see below).
+    ``num``, then views of them that the call uses (see below).
 
     ``rows`` is ``(rh + th, n1)`` float64, zero but for the region, converted here into its top
-    left; the caller puts the reversed template into ``rows[rh:, :tw]`` (the view ``[6]``).
-    ``rows[:rh]`` (C-contiguous, zero beyond column ``rw``; the view ``[5]``) is also the region
+    left; the caller puts the reversed template into ``rows[rh:, :tw]`` (the view ``[5]``).
+    ``rows[:rh]`` (C-contiguous, zero beyond column ``rw``; the view ``[4]``) is also the region
     the normalisation reads: it makes the same column and running sums up to column ``rw``, so
-    one float64 copy of the region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) is
-    zero but for the rows the row transforms write; ``work`` (the same shape) and ``num``
-    (``(rh - th + 1, n1)``) are only written into. The arrays of the thread's previous call are
-    reused when the layout is the same: each call writes the same parts of ``rows`` and
-    ``spec``, so their zeros stay. The views are made with the arrays, not at every call
-    (~0.3 us each, eight of them).
+    one float64 copy of the region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex)
+    holds the row spectra, transformed in place, so :func:`_correlate` zeroes the rows the row
+    transforms do not write (the views ``[10]`` and ``[11]``) first. ``num``
+    (``(rh - th + 1, n1)`` float64) is the memory of ``spec[1]``, free once the product is
+    made. The arrays of the thread's previous call are reused when the layout is the same, and
+    the views are made with them, not at every call (~0.3 us each, eight of them).
     """
     rh, rw = src.shape
     key = (rh, rw, th, tw)
@@ -229,19 +229,20 @@ def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
         n0, m = n[0], n[1] // 2 + 1
         rows = np.zeros((rh + th, n[1]))
         spec = np.zeros((2, n0, m), np.complex128)
-        work = np.empty_like(spec)
-        num = np.empty((rh - th + 1, n[1]))
+        num = spec[1].view(np.float64).reshape(-1)[:(rh - th + 1) * n[1]].reshape(
+            rh - th + 1, n[1])
         # The layout of _correlate's transforms: the region's row spectra at the end of the
         # first n0 rows of spec (shifted down by d, which shifts the result by d), the
-        # template's at the start of the second n0; of the product only the valid rows are
-        # transformed back.
+        # template's at the start of the second n0; of the product (in spec[0]) only the
+        # valid rows are transformed back.
         d = n0 - rh
-        prod = work[0]
-        bufs = (rows, spec, work, num, rows[:rh, :rw], rows[:rh], rows[rh:, :tw],
-                spec.reshape(2 * n0, m)[d:n0 + th], prod, work[1], prod[d + th - 1:])
-        if rows.nbytes + 2 * spec.nbytes + num.nbytes <= _KEEP_MAX:
+        prod = spec[0]
+        bufs = (rows, spec, num, rows[:rh, :rw], rows[:rh], rows[rh:, :tw],
+                spec.reshape(2 * n0, m)[d:n0 + th], prod, spec[1], prod[d + th - 1:],
+                spec[0, :d], spec[1, th:])
+        if rows.nbytes + spec.nbytes <= _KEEP_MAX:
             _KEEP.arrays = (key, bufs)
-    bufs[4][...] = src
+    bufs[3][...] = src
     return bufs
 
 
@@ -251,16 +252,20 @@ def _correlate(bufs: tuple[np.ndarray, ...], pp: Any = None) -> np.ndarray:
     of ``num`` outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft
     binding (see :func:`_pocketfft_binding`), which writes into ``num``; else scipy.fft's
     public functions, which give the same bits in a new array."""
-    rows, spec, work, num, _, _, _, spec_rows, prod, tspec, valid = bufs
+    rows, spec, num, _, _, _, spec_rows, prod, tspec, valid, zero0, zero1 = bufs
     # Circular correlation of the zero-padded region with the reversed template. The rows of
     # both are transformed in one call (padded by _fft_buffers: scipy's own padding costs
-    # more), then the columns of both in one call, and of the product only the valid rows are
-    # transformed back. The column transforms write into work, so that the zeros of spec stay
-    # for the next call (refilled at every call they cost 3-5 us).
+    # more), then the columns of both in one call, in place, and of the product only the
+    # valid rows are transformed back. In place, the arrays of a call are 422 KiB at w2=15,
+    # search=40, which stay in this machine's 512 KiB L2, not 735 with the column spectra in
+    # an array of their own: 235 -> 224 us a call (cv2 + conversion 167), although the rows
+    # that must be zero are refilled here (96 KiB, ~3 us).
+    zero0.fill(0)
+    zero1.fill(0)
     if pp is not None:
         # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
         pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec_rows, nthreads=1)
-        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=work, nthreads=1)
+        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=spec, nthreads=1)
         prod *= tspec
         pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
         return pp.c2r(valid, axes=(1,), lastsize=rows.shape[1], forward=False, inorm=2,
@@ -279,19 +284,19 @@ def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.n
     """:func:`_correlate` of the zero-mean template ``t`` over ``region``, in a new array."""
     th, tw = t.shape
     bufs = _fft_buffers(region, th, tw)
-    bufs[6][...] = t[::-1, ::-1]
+    bufs[5][...] = t[::-1, ::-1]
     return _correlate(bufs, pp).copy()
 
 
 def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
-                     out: np.ndarray) -> int:
+                     out: np.ndarray) -> None:
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
-    correlations computed by FFT; the kernel normalises them. Returns what the kernel does."""
+    correlations computed by FFT; the kernel normalises them."""
     th, tw = t.shape
     bufs = _fft_buffers(region, th, tw)
-    bufs[6][...] = t[::-1, ::-1]
-    return kern.zncc_normalise(_correlate(bufs, _pocketfft_binding()), tw - 1, tss, bufs[5], th,
-                               tw, out)
+    bufs[5][...] = t[::-1, ::-1]
+    kern.zncc_normalise(_correlate(bufs, _pocketfft_binding()), tw - 1, tss, bufs[4], th, tw,
+                        out)
 
 
 class MatchResult(NamedTuple):
@@ -391,16 +396,18 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
         region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
     else:   # the FFT's padded rows hold the one float64 copy of the region
         bufs = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
-        region = bufs[5]
+        region = bufs[4]
     if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
             np.isfinite(traw).all() and np.isfinite(region).all()):
         raise ValueError("imatch: the template or the search region contains NaN or infinite "
                          "values")
     # np.add.reduce is what traw.sum() calls, without its Python wrapper (3 us of 8, run
-    # between other calls)
-    tv = traw - np.add.reduce(traw) / traw.size
-    tss = float(np.vdot(tv, tv))
-    if tss <= 1e-12 * float(np.vdot(traw, traw)):
+    # between other calls); np.dot calls the same BLAS ddot as np.vdot, in 0.9 against 1.5 us;
+    # the mean is taken out in place, after the raw sum of squares
+    raw = float(np.dot(traw, traw))
+    tv = np.subtract(traw, np.add.reduce(traw) / traw.size, out=traw)
+    tss = float(np.dot(tv, tv))
+    if tss <= 1e-12 * raw:
         tss = 0.0  # a constant template: no ZNCC anywhere
     t = tv.reshape(th, tw)
     kern = _KERNEL.get(_kernels.BACKEND) or _match_kernel()
@@ -408,7 +415,7 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if direct:
         kern.zncc_search(t, tss, region, s)
     else:
-        bufs[6][...] = t[::-1, ::-1]
+        bufs[5][...] = t[::-1, ::-1]
         kern.zncc_normalise(_correlate(bufs, _POCKETFFT if _POCKETFFT is not False
                                        else _pocketfft_binding()), tw - 1, tss, region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
