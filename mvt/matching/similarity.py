@@ -185,6 +185,7 @@ def _match_kernel() -> Any:
     return kern
 
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
+_AXIS0, _AXIS1 = (0,), (1,)
 # The FFT path's two arrays, kept per thread for the next call of the same layout: imatch is
 # called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
 # every call were paged in again at every call in some processes (glibc returns the top of
@@ -263,13 +264,15 @@ def _correlate(bufs: tuple[np.ndarray, ...], pp: Any = None) -> np.ndarray:
     zero0.fill(0)
     zero1.fill(0)
     if pp is not None:
-        # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
-        pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec_rows, nthreads=1)
-        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=spec, nthreads=1)
+        # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2). The arguments
+        # by position, (a, axes, [lastsize,] forward, inorm, out), nthreads left at its
+        # default of 1: pybind11 takes keywords ~0.8 us a call slower (2.07 against 1.25 us
+        # for a tiny r2c)
+        pp.r2c(rows, _AXIS1, True, 0, spec_rows)
+        pp.c2c(spec, _AXIS1, True, 0, spec)
         prod *= tspec
-        pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
-        return pp.c2r(valid, axes=(1,), lastsize=rows.shape[1], forward=False, inorm=2,
-                      out=num, nthreads=1)
+        pp.c2c(prod, _AXIS0, False, 2, prod)
+        return pp.c2r(valid, _AXIS1, rows.shape[1], False, 2, num)
     from scipy import fft
 
     spec_rows[...] = fft.rfft(rows, axis=1)
@@ -405,7 +408,8 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     # between other calls); np.dot calls the same BLAS ddot as np.vdot, in 0.9 against 1.5 us;
     # the mean is taken out in place, after the raw sum of squares
     raw = float(np.dot(traw, traw))
-    tv = np.subtract(traw, np.add.reduce(traw) / traw.size, out=traw)
+    traw -= np.add.reduce(traw) / traw.size
+    tv = traw
     tss = float(np.dot(tv, tv))
     if tss <= 1e-12 * raw:
         tss = 0.0  # a constant template: no ZNCC anywhere
