@@ -9,8 +9,62 @@ region as before: 23-25 % faster, and region-sized temporaries can cost page fau
 """
 
 #pythran export zncc_search(float64[:, :] order(C), float64, float64[:, :] order(C), float64[:, :] order(C))  # noqa: E501
+#pythran export zncc_template(float64[:], int64, int64, float64[:, :] order(C), int64)
 #pythran export zncc_normalise(float64[:, :] order(C), int64, float64, float64[:, :] order(C), int64, int64, float64[:, :] order(C))  # noqa: E501
 import numpy as np
+
+
+def _pairwise_sum(a, lo, n):
+    """``sum(a[lo:lo + n])`` added in the order of NumPy's ``np.add.reduce`` (its pairwise
+    summation: blocks of at most 128 in eight interleaved sums, halves split at multiples of
+    8), so that the result has its bits."""
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[lo + i]
+        return res
+    if n <= 128:
+        r0 = a[lo]
+        r1 = a[lo + 1]
+        r2 = a[lo + 2]
+        r3 = a[lo + 3]
+        r4 = a[lo + 4]
+        r5 = a[lo + 5]
+        r6 = a[lo + 6]
+        r7 = a[lo + 7]
+        m = n - n % 8
+        for i in range(8, m, 8):
+            r0 += a[lo + i]
+            r1 += a[lo + i + 1]
+            r2 += a[lo + i + 2]
+            r3 += a[lo + i + 3]
+            r4 += a[lo + i + 4]
+            r5 += a[lo + i + 5]
+            r6 += a[lo + i + 6]
+            r7 += a[lo + i + 7]
+        res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+        for i in range(m, n):
+            res += a[lo + i]
+        return res
+    n2 = n // 2
+    n2 -= n2 % 8
+    return _pairwise_sum(a, lo, n2) + _pairwise_sum(a, lo + n2, n - n2)
+
+
+def zncc_template(t, th, tw, rows, r0):
+    """Take the mean out of the template ``t`` (``th * tw`` samples, row after row) in place,
+    the mean being ``np.add.reduce(t) / t.size`` to the bit, and write the zero-mean template
+    reversed in both directions into ``rows[r0:r0 + th, :tw]`` (unless ``rows`` has no rows:
+    the direct sums need no reversed copy)."""
+    n = t.shape[0]
+    mean = _pairwise_sum(t, 0, n) / n
+    for k in range(n):
+        t[k] = t[k] - mean
+    if rows.shape[0] > 0:
+        for u in range(th):
+            ro = max(r0 + th - 1 - u, 0)
+            for v in range(tw):
+                rows[ro, tw - 1 - v] = t[u * tw + v]
 
 
 def zncc_search(t, tss, region, out):

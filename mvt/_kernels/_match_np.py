@@ -8,10 +8,19 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["zncc_normalise", "zncc_search"]
+__all__ = ["zncc_normalise", "zncc_search", "zncc_template"]
 
 # template samples times offsets held at once by zncc_search (float64: 16 MiB, twice)
 _TERMS = 1 << 21
+
+
+def zncc_template(t: np.ndarray, th: int, tw: int, rows: np.ndarray, r0: int) -> None:
+    """The mean of the template ``t`` taken out in place and the result reversed into
+    ``rows[r0:r0 + th, :tw]`` (unless ``rows`` has no rows), as ``_match.zncc_template``
+    (whose sum is NumPy's pairwise ``np.add.reduce``)."""
+    t -= np.add.reduce(t) / t.size
+    if rows.shape[0] > 0:
+        rows[r0:r0 + th, :tw] = t.reshape(th, tw)[::-1, ::-1]
 
 
 def zncc_search(t: np.ndarray, tss: float, region: np.ndarray, out: np.ndarray) -> None:

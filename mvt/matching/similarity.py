@@ -186,6 +186,7 @@ def _match_kernel() -> Any:
 
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
 _AXIS0, _AXIS1 = (0,), (1,)
+_NO_ROWS = np.zeros((0, 0))  # zncc_template's rows on the direct path: no reversed copy
 # The FFT path's two arrays, kept per thread for the next call of the same layout: imatch is
 # called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
 # every call were paged in again at every call in some processes (glibc returns the top of
@@ -404,22 +405,20 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
             np.isfinite(traw).all() and np.isfinite(region).all()):
         raise ValueError("imatch: the template or the search region contains NaN or infinite "
                          "values")
-    # np.add.reduce is what traw.sum() calls, without its Python wrapper (3 us of 8, run
-    # between other calls); np.dot calls the same BLAS ddot as np.vdot, in 0.9 against 1.5 us;
-    # the mean is taken out in place, after the raw sum of squares
+    # np.dot calls the same BLAS ddot as np.vdot, in 0.9 against 1.5 us. The kernel takes the
+    # mean out in place (NumPy's np.add.reduce(traw) / traw.size to the bit) and writes the
+    # reversed template into the FFT's rows: one call instead of a reduction, a subtraction
+    # and a copy (~9 us after an OpenCV call, when NumPy's code is no longer in the caches)
     raw = float(np.dot(traw, traw))
-    traw -= np.add.reduce(traw) / traw.size
-    tv = traw
-    tss = float(np.dot(tv, tv))
+    kern = _KERNEL.get(_kernels.BACKEND) or _match_kernel()
+    kern.zncc_template(traw, th, tw, _NO_ROWS if direct else bufs[0], r1 - r0 + 1)
+    tss = float(np.dot(traw, traw))
     if tss <= 1e-12 * raw:
         tss = 0.0  # a constant template: no ZNCC anywhere
-    t = tv.reshape(th, tw)
-    kern = _KERNEL.get(_kernels.BACKEND) or _match_kernel()
     s = np.empty((ny, nx))
     if direct:
-        kern.zncc_search(t, tss, region, s)
+        kern.zncc_search(traw.reshape(th, tw), tss, region, s)
     else:
-        bufs[5][...] = t[::-1, ::-1]
         kern.zncc_normalise(_correlate(bufs, _POCKETFFT if _POCKETFFT is not False
                                        else _pocketfft_binding()), tw - 1, tss, region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
