@@ -57,7 +57,8 @@ def zncc_template(t, th, tw, rows, r0):
     reversed in both directions into ``rows[r0:r0 + th, :tw]`` (unless ``rows`` has no rows:
     the direct sums need no reversed copy)."""
     n = t.shape[0]
-    mean = _pairwise_sum(t, 0, n) / n
+    # the reduction starts from add's identity, 0.0 (which makes a sum of -0.0s +0.0)
+    mean = (0.0 + _pairwise_sum(t, 0, n)) / n
     for k in range(n):
         t[k] = t[k] - mean
     if rows.shape[0] > 0:
