@@ -44,10 +44,12 @@ def test_zncc_template_takes_numpys_mean_to_the_bit(backend, th, tw):
         assert rows[4:4 + th, :tw].tobytes() == want.reshape(th, tw)[::-1, ::-1].tobytes()
         rows[4:4 + th, :tw] = 7.0
         assert np.all(rows == 7.0)
-        # no rows: the direct path's call, the mean only
-        got = traw.copy()
-        k.zncc_template(got, np.int64(th), np.int64(tw), np.zeros((0, 0)), np.int64(0))
-        assert got.tobytes() == want.tobytes()
+        # no rows (the direct path's call), or too few: the mean only, nothing written
+        for small, r0 in ((np.zeros((0, 0)), 0), (np.full((th + 3, tw), 7.0), 4),
+                          (np.full((th + 4, max(tw - 1, 0)), 7.0), 4)):
+            got = traw.copy()
+            k.zncc_template(got, np.int64(th), np.int64(tw), small, np.int64(r0))
+            assert got.tobytes() == want.tobytes() and np.all(small == 7.0)
 
 
 def _reference_imatch(im1, im2, x, y, w2, search):

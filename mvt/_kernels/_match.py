@@ -55,13 +55,14 @@ def zncc_template(t, th, tw, rows, r0):
     """Take the mean out of the template ``t`` (``th * tw`` samples, row after row) in place,
     the mean being ``np.add.reduce(t) / t.size`` to the bit, and write the zero-mean template
     reversed in both directions into ``rows[r0:r0 + th, :tw]`` (unless ``rows`` has no rows:
-    the direct sums need no reversed copy)."""
+    the direct sums need no reversed copy; nor is one written where it would not fit)."""
     n = t.shape[0]
     # the reduction starts from add's identity, 0.0 (which makes a sum of -0.0s +0.0)
     mean = (0.0 + _pairwise_sum(t, 0, n)) / n
     for k in range(n):
         t[k] = t[k] - mean
-    if rows.shape[0] > 0:
+    if 0 < rows.shape[0] and r0 >= 0 and r0 + th <= rows.shape[0] and tw <= rows.shape[1] \
+            and th * tw <= n:
         for u in range(th):
             ro = max(r0 + th - 1 - u, 0)
             for v in range(tw):

@@ -16,11 +16,13 @@ _TERMS = 1 << 21
 
 def zncc_template(t: np.ndarray, th: int, tw: int, rows: np.ndarray, r0: int) -> None:
     """The mean of the template ``t`` taken out in place and the result reversed into
-    ``rows[r0:r0 + th, :tw]`` (unless ``rows`` has no rows), as ``_match.zncc_template``
+    ``rows[r0:r0 + th, :tw]`` (unless ``rows`` has no rows or it does not fit), as
+    ``_match.zncc_template``
     (whose sum is NumPy's pairwise ``np.add.reduce``)."""
     t -= np.add.reduce(t) / t.size
-    if rows.shape[0] > 0:
-        rows[r0:r0 + th, :tw] = t.reshape(th, tw)[::-1, ::-1]
+    if (0 < rows.shape[0] and r0 >= 0 and r0 + th <= rows.shape[0] and tw <= rows.shape[1]
+            and th * tw <= t.size):
+        rows[r0:r0 + th, :tw] = t[:th * tw].reshape(th, tw)[::-1, ::-1]
 
 
 def zncc_search(t: np.ndarray, tss: float, region: np.ndarray, out: np.ndarray) -> None:
