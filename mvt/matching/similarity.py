@@ -20,6 +20,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from .. import _kernels
 from .._util import as_array, check_array, check_image, check_int, check_points, describe
 
 __all__ = ["MatchResult", "imatch", "isimilarity", "zncc"]
@@ -148,7 +149,7 @@ def _direct_is_quicker(ny: int, region_width: int, tsize: int) -> bool:
 
 def _pocketfft_binding() -> Any:
     """scipy's own binding of pocketfft, or None if it is missing or differs from what
-    :func:`_correlate_rows` expects (then scipy.fft's public functions are used).
+    :func:`_correlate` expects (then scipy.fft's public functions are used).
 
     The binding is private (``scipy.fft._pocketfft.pypocketfft``; the same ``c2c``, ``r2c``,
     ``c2r`` since scipy 1.4), so it is taken only once it has given the public functions'
@@ -174,8 +175,19 @@ def _pocketfft_binding() -> Any:
 
 
 _POCKETFFT: Any = False  # not looked for yet
+# the _match kernel module by backend name: load() costs ~0.6 us of a 40-250 us call
+_KERNEL: dict[str, Any] = {}
+
+
+def _match_kernel() -> Any:
+    """``_kernels.load("_match")`` for the backend in use, kept in :data:`_KERNEL`."""
+    kern = _KERNEL[_kernels.BACKEND] = _kernels.load("_match")
+    return kern
+
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
-# The FFT path's four arrays, kept per thread for the next call of the same layout: imatch is
+_AXIS0, _AXIS1 = (0,), (1,)
+_NO_ROWS = np.zeros((0, 0))  # zncc_template's rows on the direct path: no reversed copy
+# The FFT path's two arrays, kept per thread for the next call of the same layout: imatch is
 # called once per feature, many times in a row, and arrays of 100-400 KiB made and freed at
 # every call were paged in again at every call in some processes (glibc returns the top of
 # the heap to the system): w2=20, s=60 took 1026 us in the pytest-benchmark process, 450 us
@@ -185,23 +197,26 @@ _KEEP_MAX = 1 << 24
 
 
 def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
-    """The arrays of :func:`_correlate_rows` for a ``th x tw`` template over the region ``src``
-    (``(rh, rw)``, any real dtype): ``rows``, ``spec``, ``work`` and ``num``.
+    """The arrays of :func:`_correlate` for a ``th x tw`` template over the region ``src``
+    (``(rh, rw)``, any real dtype), with ``src`` converted into them: ``rows``, ``spec``,
+    ``num``, then views of them that the call uses (see below).
 
     ``rows`` is ``(rh + th, n1)`` float64, zero but for the region, converted here into its top
-    left; the caller puts the reversed template into ``rows[rh:, :tw]``. ``rows[:rh]``
-    (C-contiguous, zero beyond column ``rw``) is also the region the normalisation reads: it
-    makes the same column and running sums up to column ``rw``, so one float64 copy of the
-    region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex) is zero but for the rows
-    the row transforms write; ``work`` (the same shape) and ``num`` (``(rh - th + 1, n1)``) are
-    only written into. The arrays of the thread's previous call are reused when the layout is
-    the same: each call writes the same parts of ``rows`` and ``spec``, so their zeros stay.
+    left; the caller puts the reversed template into ``rows[rh:, :tw]`` (the view ``[5]``).
+    ``rows[:rh]`` (C-contiguous, zero beyond column ``rw``; the view ``[4]``) is also the region
+    the normalisation reads: it makes the same column and running sums up to column ``rw``, so
+    one float64 copy of the region serves both. ``spec`` (``(2, n0, n1 // 2 + 1)`` complex)
+    holds the row spectra, transformed in place, so :func:`_correlate` zeroes the rows the row
+    transforms do not write (the views ``[10]`` and ``[11]``) first. ``num``
+    (``(rh - th + 1, n1)`` float64) is the memory of ``spec[1]``, free once the product is
+    made. The arrays of the thread's previous call are reused when the layout is the same, and
+    the views are made with them, not at every call (~0.3 us each, eight of them).
     """
     rh, rw = src.shape
     key = (rh, rw, th, tw)
     kept = getattr(_KEEP, "arrays", None)
     if kept is not None and kept[0] == key:
-        rows, spec, work, num = kept[1]
+        bufs = kept[1]
     else:
         n = _FFT_LENGTHS.get((rh, rw))
         if n is None:   # next_fast_len costs ~1.4 us a call
@@ -213,59 +228,68 @@ def _fft_buffers(src: np.ndarray, th: int, tw: int) -> tuple[np.ndarray, ...]:
             # valid offset's sum stays inside it without wrapping
             n = _FFT_LENGTHS[rh, rw] = (fft.next_fast_len(rh, real=True),
                                         fft.next_fast_len(rw, real=True))
+        n0, m = n[0], n[1] // 2 + 1
         rows = np.zeros((rh + th, n[1]))
-        spec = np.zeros((2, n[0], n[1] // 2 + 1), np.complex128)
-        work = np.empty_like(spec)
-        num = np.empty((rh - th + 1, n[1]))
-        if rows.nbytes + 2 * spec.nbytes + num.nbytes <= _KEEP_MAX:
-            _KEEP.arrays = (key, (rows, spec, work, num))
-    rows[:rh, :rw] = src
-    return rows, spec, work, num
+        spec = np.zeros((2, n0, m), np.complex128)
+        num = spec[1].view(np.float64).reshape(-1)[:(rh - th + 1) * n[1]].reshape(
+            rh - th + 1, n[1])
+        # The layout of _correlate's transforms: the region's row spectra at the end of the
+        # first n0 rows of spec (shifted down by d, which shifts the result by d), the
+        # template's at the start of the second n0; of the product (in spec[0]) only the
+        # valid rows are transformed back.
+        d = n0 - rh
+        prod = spec[0]
+        bufs = (rows, spec, num, rows[:rh, :rw], rows[:rh], rows[rh:, :tw],
+                spec.reshape(2 * n0, m)[d:n0 + th], prod, spec[1], prod[d + th - 1:],
+                spec[0, :d], spec[1, th:])
+        if rows.nbytes + spec.nbytes <= _KEEP_MAX:
+            _KEEP.arrays = (key, bufs)
+    bufs[3][...] = src
+    return bufs
 
 
-def _correlate_rows(rows: np.ndarray, spec: np.ndarray, work: np.ndarray, num: np.ndarray,
-                    th: int, pp: Any = None) -> np.ndarray:
+def _correlate(bufs: tuple[np.ndarray, ...], pp: Any = None) -> np.ndarray:
     """``num[i, tw - 1 + j] = sum(t * region[i:i+th, j:j+tw])`` at every offset, by FFT, with
-    the arrays of :func:`_fft_buffers`, the reversed template in ``rows`` (columns of ``num``
-    outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft binding (see
-    :func:`_pocketfft_binding`), which writes into ``num``; else scipy.fft's public functions,
-    which give the same bits in a new array."""
-    rh, n0, m = rows.shape[0] - th, spec.shape[1], spec.shape[2]
-    n1 = rows.shape[1]
+    the arrays and views of :func:`_fft_buffers`, the reversed template in ``rows`` (columns
+    of ``num`` outside ``tw - 1 .. rw - 1`` are not correlations). ``pp``: scipy's pocketfft
+    binding (see :func:`_pocketfft_binding`), which writes into ``num``; else scipy.fft's
+    public functions, which give the same bits in a new array."""
+    rows, spec, num, _, _, _, spec_rows, prod, tspec, valid, zero0, zero1 = bufs
     # Circular correlation of the zero-padded region with the reversed template. The rows of
     # both are transformed in one call (padded by _fft_buffers: scipy's own padding costs
-    # more) and laid out as one array: the region's n0 rows (it sits at their end, shifted
-    # down by d, which shifts the result by d) and then the template's n0, its zero rows never
-    # transformed. Then the columns of both in one call, and of the product only the valid
-    # rows are transformed back. The column transforms write into work, so that the zeros of
-    # spec stay for the next call (refilled at every call they cost 3-5 us).
-    d = n0 - rh
+    # more), then the columns of both in one call, in place, and of the product only the
+    # valid rows are transformed back. In place, the arrays of a call are 422 KiB at w2=15,
+    # search=40, which stay in this machine's 512 KiB L2, not 735 with the column spectra in
+    # an array of their own: 235 -> 224 us a call (cv2 + conversion 167), although the rows
+    # that must be zero are refilled here (96 KiB, ~3 us).
+    zero0.fill(0)
+    zero1.fill(0)
     if pp is not None:
-        # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2)
-        pp.r2c(rows, axes=(1,), forward=True, inorm=0, out=spec.reshape(2 * n0, m)[d:n0 + th],
-               nthreads=1)
-        pp.c2c(spec, axes=(1,), forward=True, inorm=0, out=work, nthreads=1)
-        prod = work[0]
-        prod *= work[1]
-        pp.c2c(prod, axes=(0,), forward=False, inorm=2, out=prod, nthreads=1)
-        return pp.c2r(prod[d + th - 1:], axes=(1,), lastsize=n1, forward=False, inorm=2,
-                      out=num, nthreads=1)
+        # scipy.fft's norm="backward": no factor forward, 1/n back (inorm=2). The arguments
+        # by position, (a, axes, [lastsize,] forward, inorm, out), nthreads left at its
+        # default of 1: pybind11 takes keywords ~0.8 us a call slower (2.07 against 1.25 us
+        # for a tiny r2c)
+        pp.r2c(rows, _AXIS1, True, 0, spec_rows)
+        pp.c2c(spec, _AXIS1, True, 0, spec)
+        prod *= tspec
+        pp.c2c(prod, _AXIS0, False, 2, prod)
+        return pp.c2r(valid, _AXIS1, rows.shape[1], False, 2, num)
     from scipy import fft
 
-    spec.reshape(2 * n0, m)[d:n0 + th] = fft.rfft(rows, axis=1)
+    spec_rows[...] = fft.rfft(rows, axis=1)
     both = fft.fft(spec, axis=1)
-    prod = both[0]
-    prod *= both[1]
-    return fft.irfft(fft.ifft(prod, axis=0, overwrite_x=True)[d + th - 1:], n1, axis=1)
+    p = both[0]
+    p *= both[1]
+    p = fft.ifft(p, axis=0, overwrite_x=True)
+    return fft.irfft(p[p.shape[0] - valid.shape[0]:], rows.shape[1], axis=1)
 
 
 def _correlations_fft(t: np.ndarray, region: np.ndarray, pp: Any = None) -> np.ndarray:
-    """:func:`_correlate_rows` of the zero-mean template ``t`` over ``region``, in a new
-    array."""
+    """:func:`_correlate` of the zero-mean template ``t`` over ``region``, in a new array."""
     th, tw = t.shape
-    rows, spec, work, num = _fft_buffers(region, th, tw)
-    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    return _correlate_rows(rows, spec, work, num, th, pp).copy()
+    bufs = _fft_buffers(region, th, tw)
+    bufs[5][...] = t[::-1, ::-1]
+    return _correlate(bufs, pp).copy()
 
 
 def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
@@ -273,10 +297,10 @@ def _zncc_search_fft(kern: Any, t: np.ndarray, tss: float, region: np.ndarray,
     """The same scores as the kernel ``_match.zncc_search``, into ``out``, with the
     correlations computed by FFT; the kernel normalises them."""
     th, tw = t.shape
-    rows, spec, work, num = _fft_buffers(region, th, tw)
-    rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-    kern.zncc_normalise(_correlate_rows(rows, spec, work, num, th, _pocketfft_binding()),
-                        tw - 1, tss, rows[:region.shape[0]], th, tw, out)
+    bufs = _fft_buffers(region, th, tw)
+    bufs[5][...] = t[::-1, ::-1]
+    kern.zncc_normalise(_correlate(bufs, _pocketfft_binding()), tw - 1, tss, bufs[4], th, tw,
+                        out)
 
 
 class MatchResult(NamedTuple):
@@ -352,10 +376,9 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     ----------
     Machine Vision Toolbox Release 2 manual: imatch.
     """
-    from .._kernels import load
-
     a = check_image(im1, "imatch", "im1", ndim=(2,))
-    b = check_image(im2, "imatch", "im2", ndim=(2,))
+    # the same image twice (as in the manual's example) is checked once
+    b = a if im2 is im1 else check_image(im2, "imatch", "im2", ndim=(2,))
     # check_int's own first test, here (~0.5 us each of a call of 40-250 us)
     x = x if type(x) is int else check_int(x, "imatch", "x")
     y = y if type(y) is int else check_int(y, "imatch", "y")
@@ -376,27 +399,28 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if direct:
         region = np.ascontiguousarray(b[r0:r1 + 1, c0:c1 + 1], dtype=np.float64)
     else:   # the FFT's padded rows hold the one float64 copy of the region
-        rows, spec, work, num = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
-        region = rows[:r1 - r0 + 1]
+        bufs = _fft_buffers(b[r0:r1 + 1, c0:c1 + 1], th, tw)
+        region = bufs[4]
     if (a.dtype.kind == "f" or b.dtype.kind == "f") and not (
             np.isfinite(traw).all() and np.isfinite(region).all()):
         raise ValueError("imatch: the template or the search region contains NaN or infinite "
                          "values")
-    # np.add.reduce is what traw.sum() calls, without its Python wrapper (3 us of 8, run
-    # between other calls)
-    tv = traw - np.add.reduce(traw) / traw.size
-    tss = float(np.vdot(tv, tv))
-    if tss <= 1e-12 * float(np.vdot(traw, traw)):
+    # np.dot calls the same BLAS ddot as np.vdot, in 0.9 against 1.5 us. The kernel takes the
+    # mean out in place (NumPy's np.add.reduce(traw) / traw.size to the bit) and writes the
+    # reversed template into the FFT's rows: one call instead of a reduction, a subtraction
+    # and a copy (~9 us after an OpenCV call, when NumPy's code is no longer in the caches)
+    raw = float(np.dot(traw, traw))
+    kern = _KERNEL.get(_kernels.BACKEND) or _match_kernel()
+    kern.zncc_template(traw, th, tw, _NO_ROWS if direct else bufs[0], r1 - r0 + 1)
+    tss = float(np.dot(traw, traw))
+    if tss <= 1e-12 * raw:
         tss = 0.0  # a constant template: no ZNCC anywhere
-    t = tv.reshape(th, tw)
-    kern = load("_match")
     s = np.empty((ny, nx))
     if direct:
-        kern.zncc_search(t, tss, region, s)
+        kern.zncc_search(traw.reshape(th, tw), tss, region, s)
     else:
-        rows[region.shape[0]:, :tw] = t[::-1, ::-1]
-        num = _correlate_rows(rows, spec, work, num, th, _pocketfft_binding())
-        kern.zncc_normalise(num, tw - 1, tss, region, th, tw, s)
+        kern.zncc_normalise(_correlate(bufs, _POCKETFFT if _POCKETFFT is not False
+                                       else _pocketfft_binding()), tw - 1, tss, region, th, tw, s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
     # costs 1.2 us of a 43 us call at w2=7, search=7; the column maxima's argmax and then the
     # column's took 5.5 against 3.7 us at 65x65)
