@@ -177,6 +177,70 @@ def test_edges_kernel_matches_numpy_reference(backend, dtype, camera):
                 assert top == best
 
 
+def _special_cases():
+    # small float64 images of special values, with the factors pairs the kernel takes
+    # (ks symmetric, kd antisymmetric); a negative ks (centre included) makes gy = -0.0 where
+    # the column sums are +0.0, the case the floating-point flags of the kernel treat
+    # differently from `dy >= 0.0` (issue 27)
+    rng = np.random.default_rng(27)
+    values = [0.0, -0.0, 1.0, -1.0, 2.0, 5e-324, -5e-324, 1e-300, 1e-160, 1e150, -1e150]
+    factors = [(np.array([0.25, 0.5, 0.25]), np.array([0.5, 0.0, -0.5])),
+               (np.array([-0.5, -1.0, -0.5]), np.array([0.5, 0.0, -0.5])),
+               (np.array([-1.0, 0.0, -1.0]), np.array([-1.0, 0.0, 1.0])),
+               (np.array([0.0, -0.5, -1.0, -0.5, 0.0]), np.array([1.0, 0.5, 0.0, -0.5, -1.0]))]
+    for i in range(240):
+        h, w = (int(n) for n in rng.integers(3, 9, 2))
+        if i % 3 == 0:
+            im = rng.choice(values, (h, w))
+        elif i % 3 == 1:      # few levels: zero gradients, ties |gx| == |gy|, plateaus
+            im = rng.choice([0.0, -0.0, 1.0, 2.0], (h, w))
+        else:                 # diagonal ramps: |gx| == |gy| everywhere inside
+            im = np.add.outer(np.arange(h), rng.choice([1, -1]) * np.arange(w)) * rng.choice(
+                [1.0, -0.0, 1e-310, 1e100])
+        ks, kd = factors[i % len(factors)]
+        yield np.ascontiguousarray(im, dtype=np.float64), ks, kd
+
+
+def test_edges_kernel_special_values_match_numpy_reference(backend):
+    # -0.0 in the image and in the gradients, subnormals, zero gradients, ties |gx| == |gy|:
+    # every backend gives the NumPy reference's edges (np.where selections) bit for bit
+    ref = load("_canny", "numpy")
+    kern = load("_canny", backend)
+    empty8 = np.zeros((0, 0), np.uint8)
+    seen = {"negative zero": 0, "tie": 0, "kept": 0, "zero gradient": 0}
+    for im, ks, kd in _special_cases():
+        h = im.shape[0]
+        with np.errstate(under="ignore"):
+            gx, gy = ref._gradients(im, ks, kd, 0, h)
+            mag = np.sqrt(gx * gx + gy * gy)
+        assert np.isfinite(mag).all()   # the NumPy form selects, the kernel multiplies by 0/1
+        want, got = np.zeros(im.shape), np.zeros(im.shape)
+        best_want = ref.edges(empty8, im, ks, kd, 0, h, want)
+        best_got = kern.edges(empty8, im, ks, kd, 0, h, got)
+        np.testing.assert_array_equal(got, want)
+        assert not np.signbit(got).any() and best_got == best_want
+        inner = (slice(1, -1), slice(1, -1))
+        zero = (gx == 0) | (gy == 0)
+        seen["negative zero"] += int((np.signbit(gy) & zero & (mag > 0))[inner].sum())
+        seen["tie"] += int(((np.abs(gx) == np.abs(gy)) & (mag > 0))[inner].sum())
+        seen["zero gradient"] += int((mag == 0)[inner].sum())
+        seen["kept"] += int((want > 0).sum())
+    assert min(seen.values()) > 20, seen       # every special case is exercised
+
+
+def test_edges_kernel_never_keeps_nan(backend):
+    # inf and NaN pixels (icanny refuses them; the kernel must still not keep a NaN)
+    kern = load("_canny", backend)
+    rng = np.random.default_rng(3)
+    ks, kd = canny._factors(1.0)
+    for _ in range(20):
+        im = rng.choice([0.0, -0.0, 1.0, 3.0, np.inf, -np.inf, np.nan], (9, 11))
+        out = np.zeros(im.shape)
+        with np.errstate(invalid="ignore", over="ignore"):
+            best = kern.edges(np.zeros((0, 0), np.uint8), im, ks, kd, 0, 9, out)
+        assert not np.isnan(out).any() and not np.isnan(best)
+
+
 @pytest.mark.parametrize("dtype", [np.float32, np.uint16, np.int32, np.bool_])
 def test_other_dtypes_give_the_edges_of_their_float64_copy(dtype, camera):
     # pixels are widened before they are weighted: the same result as float64 pixels, and the

@@ -168,11 +168,20 @@ def edges(im8, imf, ks, kd, y0, y1, out):
             # The neighbours up the gradient (sx, sy) and down it (-sx, -sy), chosen by
             # multiplying with flags of 0.0 or 1.0 (exact for finite values): a conditional
             # expression here makes pythran load inside the branches, which stops gcc.
-            fr = 1.0 * (dx >= 0.0)    # sx = +1
+            # The flags are made in floating point: `1.0 * (dx >= 0.0)` went through a bool
+            # vector converted to int32 and then to double (some 30 of the ~200 instructions
+            # of the AVX2 loop). copysign(0.5, z) + 0.5 is exactly 1.0 for z > 0 or z = +0.0,
+            # 0.0 for z < 0 or z = -0.0. It differs from `z >= 0.0` only for z = -0.0 (and
+            # NaN), where the result does not depend on the flag: with dx = +-0.0 and m > 0,
+            # ay > 0, so fh = 0 and f = 0, and fr enters only as `0.0 * (fr * a + nr * b)`,
+            # which is 0.0 if a and b are finite and NaN otherwise, whatever fr is (likewise
+            # fd when dy = +-0.0, through fh = 1); a NaN dx or dy makes m NaN, not kept. For
+            # fh, ax - ay is +0.0 at a tie (exact, subnormals included), so ties give 1.0.
+            fr = np.copysign(0.5, dx) + 0.5    # sx = +1
             nr = 1.0 - fr
-            fd = 1.0 * (dy >= 0.0)    # sy = +1
+            fd = np.copysign(0.5, dy) + 0.5    # sy = +1
             nd = 1.0 - fd
-            fh = 1.0 * (ax >= ay)     # nearer the x axis: interpolate along the column
+            fh = np.copysign(0.5, ax - ay) + 0.5   # nearer the x axis: along the column
             nh = 1.0 - fh
             au = fh * (fr * m2 + nr * m0) + nh * (fd * l1 + nd * u1)
             ad = fh * (fr * m0 + nr * m2) + nh * (fd * u1 + nd * l1)
