@@ -124,9 +124,9 @@ def edges(im8, imf, ks, kd, y0, y1, out):
             for x in range(w):
                 gx[j, x] = 0.0
                 gy[j, x] = c0 * cd[x + r]
-            for t in range(0, r, 2):
+            for t in range(0, r - 1, 2):
                 o = max(2 * r - t, 1)
-                if t + 2 <= r:
+                if t + 2 <= r - 1:
                     a0, a1, b0, b1 = ks[t], ks[t + 1], kd[t], kd[t + 1]
                     for x in range(w):
                         q = x + o
@@ -142,8 +142,19 @@ def edges(im8, imf, ks, kd, y0, y1, out):
                         p = x + t
                         gx[j, x] += b0 * (cs[q] - cs[p])
                         gy[j, x] += a0 * (cd[q] + cd[p])
-            for x in range(w):
-                mg[j, x] = np.sqrt(gx[j, x] * gx[j, x] + gy[j, x] * gy[j, x])
+            # The last tap and the magnitude in one loop (gx, gy still in registers; 2048
+            # 38.6 -> 37.2 ms). Apart from it, so that `mg` is assigned at this level only:
+            # the same fusion inside the loop over t doubled the compile time (README).
+            if r > 0:     # (r = 0: gx = gy = 0, and mg keeps its zeros)
+                tl = max(r - 1, 0)
+                ol = max(2 * r - tl, 1)
+                al, bl = ks[tl], kd[tl]
+                for x in range(w):
+                    ql = x + ol
+                    pl = x + tl
+                    gx[j, x] += bl * (cs[ql] - cs[pl])
+                    gy[j, x] += al * (cd[ql] + cd[pl])
+                    mg[j, x] = np.sqrt(gx[j, x] * gx[j, x] + gy[j, x] * gy[j, x])
         yc = max(y - 1, 0)            # max: an index pythran knows is >= 0 (the loop vectorises)
         if yc < 1 or yc > h - 2 or yc < y0:
             continue
