@@ -181,7 +181,9 @@ _KERNEL: dict[str, Any] = {}
 
 def _match_kernel() -> Any:
     """``_kernels.load("_match")`` for the backend in use, kept in :data:`_KERNEL`."""
-    kern = _KERNEL[_kernels.BACKEND] = _kernels.load("_match")
+    kern = _KERNEL.get(_kernels.BACKEND)
+    if kern is None:
+        kern = _KERNEL[_kernels.BACKEND] = _kernels.load("_match")
     return kern
 
 _FFT_LENGTHS: dict[tuple[int, int], tuple[int, int]] = {}
@@ -410,7 +412,7 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     # reversed template into the FFT's rows: one call instead of a reduction, a subtraction
     # and a copy (~9 us after an OpenCV call, when NumPy's code is no longer in the caches)
     raw = float(np.dot(traw, traw))
-    kern = _KERNEL.get(_kernels.BACKEND) or _match_kernel()
+    kern = _match_kernel()
     kern.zncc_template(traw, th, tw, _NO_ROWS if direct else bufs[0], r1 - r0 + 1)
     tss = float(np.dot(traw, traw))
     if tss <= 1e-12 * raw:
@@ -419,8 +421,8 @@ def imatch(im1: Any, im2: Any, x: int, y: int, w2: int, search: Any) -> MatchRes
     if direct:
         kern.zncc_search(traw.reshape(th, tw), tss, region, s)
     else:
-        kern.zncc_normalise(_correlate(bufs, _POCKETFFT if _POCKETFFT is not False
-                                       else _pocketfft_binding()), tw - 1, tss, region, th, tw, s)
+        kern.zncc_normalise(_correlate(bufs, _pocketfft_binding()), tw - 1, tss, region, th, tw,
+                            s)
     # first maximum with dx slowest, as Release 2's loops (the method: np.argmax's dispatch
     # costs 1.2 us of a 43 us call at w2=7, search=7; the column maxima's argmax and then the
     # column's took 5.5 against 3.7 us at 65x65)
